@@ -102,3 +102,52 @@ sensor:
   position_noise_mm: 0.15
   # Not given. A marker cluster of ~25 mm baseline with 0.15 mm per marker: ~0.3 deg.
   orientation_noise_deg: 0.3
+
+# Monte-Carlo robustness study (fuzzydsl experiment robustness): a family of cr3 robots
+# (manufacturing spread, wear, payloads). Robot i of a study draws one value per entry, in
+# this order, from its own random stream keyed by (seed, i); its hole errors and sensor noise
+# come from streams keyed the same way. Each entry: name, key (any numeric key of this file,
+# as for --set), range [low, high], distribution uniform | loguniform | normal (with sd, and
+# mean defaulting to the file's value), models (plant.model values it applies to; empty =
+# all). None of these ranges is given in the paper: each is a documented choice.
+robustness:
+  # A robot fails when it diverges or its path RMSE is above this: twice the paper's worst
+  # hardware FLC figure (0.54 mm, dual loop), i.e. clearly worse than the controller can do.
+  failure_rmse_mm: 1.0
+  parameters:
+    # Rope diameter, length of the actuation run and wear: half to twice the nominal 15 N/mm.
+    - name: cable_stiffness
+      key: plant.cable_stiffness_n_per_mm
+      distribution: loguniform
+      range: [7.5, 30.0]
+    # From a preloaded ball-screw drive (0) to a worn coupling (3x the nominal 0.1 mm).
+    - name: backlash
+      key: plant.backlash_mm
+      range: [0.0, 0.3]
+    # PTFE-lined (0.05) to dry aluminium holes (0.2), nominal 0.1.
+    - name: friction
+      key: plant.friction_coefficient
+      range: [0.05, 0.2]
+    # Standard deviation of each hole's angle: precision-drilled (0) to +-0.2 mm on 5 mm (2 deg).
+    - name: hole_misalignment
+      key: plant.hole_misalignment_deg
+      range: [0.0, 2.0]
+    # Motion capture from a well-calibrated Vicon (0.05 mm) to twice the paper's 0.15 mm.
+    - name: position_noise
+      key: sensor.position_noise_mm
+      range: [0.05, 0.3]
+    - name: orientation_noise
+      key: sensor.orientation_noise_deg
+      range: [0.1, 0.6]
+    # A payload carried for the whole run: none up to the paper's 100 g disturbance mass.
+    - name: tip_mass
+      key: plant.tip_load.payload_kg
+      range: [0.0, 0.1]
+    # Hook for other plant models (plant.model): list their material and friction keys with
+    # `models: [NAME]`, e.g. for a Cosserat plant its Young's modulus and disk friction:
+    #   - name: youngs_modulus
+    #     key: plant.cosserat.youngs_modulus_gpa
+    #     distribution: normal
+    #     sd: 5.0
+    #     range: [40.0, 70.0]
+    #     models: [cosserat]

@@ -18,6 +18,7 @@ from typing import Any
 import yaml
 
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.robot.sampling import RobustnessConfig, check_keys
 from fuzzydsl.robot.schema import Path, build, dotted, load_yaml_with_spans
 
 N_SECTIONS = 3
@@ -126,6 +127,8 @@ class TipLoadConfig:
 
     disturbance_mass_kg: float = field(metadata=_NONNEG)
     events: tuple[LoadEventConfig, ...] = ()
+    #: a payload hanging at the tip all the time (on top of the events)
+    payload_kg: float = field(default=0.0, metadata=_NONNEG)
 
 
 @dataclass(frozen=True)
@@ -167,8 +170,12 @@ class RobotConfig:
     controller: ControllerConfig
     plant: PlantConfig
     sensor: SensorConfig
+    robustness: RobustnessConfig = field(default_factory=RobustnessConfig)
     description: str = ""
     source: str = field(default="<string>", compare=False, metadata={"internal": True})
+
+    def _checks(self) -> list[tuple[str | tuple[str | int, ...], str]]:
+        return list(check_keys(self))
 
 
 def _parse_override(text: str) -> tuple[Path, Any, Span]:

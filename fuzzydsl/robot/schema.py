@@ -5,7 +5,7 @@ A schema is an ordinary frozen dataclass whose fields are ``float``, ``int``, ``
 ``tuple[Schema, ...]``. Field ``metadata`` may hold numeric constraints (``gt``, ``ge``, ``le``,
 ``lt``) and ``length`` for tuples; a field with a default is optional. A class may define
 ``_checks(self) -> list[tuple[str, str]]`` returning ``(field name, problem)`` pairs for
-constraints that involve several fields.
+constraints that involve several fields (the name may be a tuple: a path below the object).
 
 Positions come from the YAML node tree (``yaml.compose``), kept in a ``{path: Span}`` map where a
 path is a tuple of keys and list indices; ``--set`` overrides put their own span in that map.
@@ -158,8 +158,9 @@ class _Builder:
         obj = cls(**values)
         checks = getattr(obj, "_checks", None)
         if checks is not None:
-            for name, problem in checks():
-                self.fail(path + (name,), f"'{dotted(path + (name,))}' {problem}")
+            for name, problem in checks():  # a field name, or a path below this object
+                sub = path + (tuple(name) if isinstance(name, tuple) else (name,))
+                self.fail(sub, f"'{dotted(sub)}' {problem}")
         return obj
 
     def convert(self, tp: Any, value: Any, path: Path, meta: Mapping[str, Any]) -> Any:

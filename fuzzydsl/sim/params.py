@@ -53,6 +53,7 @@ class PlantParams:
     events: Array             # (B, E, 3) tip-load events (mass kg, t_on s, t_off s)
     sigma_pos: Array          # (B,) marker noise, mm
     sigma_ang: Array          # (B,) orientation noise, deg
+    payload: Array            # (B,) mass at the tip all the time, kg (on top of the events)
     gw: Array                 # (B, 12, 6)
     m_full: Array             # (B, 6, 12) equilibrium map, all cables taut
     hinv_full: Array          # (B, 6, 6) compliance, all cables taut (0 where rigid)
@@ -63,8 +64,10 @@ class PlantParams:
         return self.lengths.shape[0]
 
 
-def build_params(robots: Sequence[RobotConfig], rng: np.random.Generator) -> PlantParams:
-    """Arrays for ``robots`` (one per batch row); hole errors are drawn from ``rng``."""
+def build_params(robots: Sequence[RobotConfig], rng: np.random.Generator | None,
+                 hole_normals: Array | None = None) -> PlantParams:
+    """Arrays for ``robots`` (one per batch row); hole errors are drawn from ``rng``, or
+    scaled from the given standard normals ``(B, 12)`` (per-robot streams)."""
     b = len(robots)
     geo = [r.geometry for r in robots]
     pl = [r.plant for r in robots]
@@ -73,8 +76,8 @@ def build_params(robots: Sequence[RobotConfig], rng: np.random.Generator) -> Pla
     beta_nom = np.stack([hole_angles(r) for r in robots])
     sigma = np.array([math.radians(p.hole_misalignment_deg) if p.effects.misalignment else 0.0
                       for p in pl])
-    noise = np.clip(rng.standard_normal((b, 12)), -MISALIGNMENT_CLIP_SIGMAS,
-                    MISALIGNMENT_CLIP_SIGMAS)
+    z = rng.standard_normal((b, 12)) if hole_normals is None else hole_normals
+    noise = np.clip(z, -MISALIGNMENT_CLIP_SIGMAS, MISALIGNMENT_CLIP_SIGMAS)
     beta = beta_nom + sigma[:, None] * noise
     backbone = np.repeat(np.array([[s.bending_stiffness_nmm_per_rad for s in g.sections]
                                    for g in geo]), 2, axis=1)
@@ -99,6 +102,7 @@ def build_params(robots: Sequence[RobotConfig], rng: np.random.Generator) -> Pla
     sigma_pos = np.array([r.sensor.position_noise_mm if r.sensor.noise else 0.0 for r in robots])
     sigma_ang = np.array([r.sensor.orientation_noise_deg if r.sensor.noise else 0.0
                           for r in robots])
+    payload = np.array([p.tip_load.payload_kg if p.effects.tip_load else 0.0 for p in pl])
     gw = -radius[:, None, None] * routing_matrix(beta)
     h = np.einsum("bj,bjk,bjl->bkl", k_cable, gw, gw) + backbone[:, :, None] * np.eye(6)
     hinv_full = np.where(rigid[:, None, None], 0.0, np.linalg.inv(h))
@@ -106,7 +110,7 @@ def build_params(robots: Sequence[RobotConfig], rng: np.random.Generator) -> Pla
                       hinv_full @ np.swapaxes(gw, 1, 2) * k_cable[:, None, :])
     return PlantParams(lengths, radius, beta_nom, beta, backbone, k_cable, rigid, pretension,
                        e_pre, backlash, friction, wrap0, gravity, events, sigma_pos, sigma_ang,
-                       gw, m_full, hinv_full)
+                       payload, gw, m_full, hinv_full)
 
 
 def stiffness(params: PlantParams, rows: NDArray[np.intp], taut: NDArray[np.bool_]) -> Array:

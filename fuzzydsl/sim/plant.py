@@ -28,6 +28,11 @@ robot settles. Between motor and shape, each effect can be switched in ``plant.e
   gets Gaussian noise of ``position_noise_mm`` per axis, pitch and yaw get
   ``orientation_noise_deg``; one sample per ``step`` (the control rate).
 
+``seed`` seeds one generator for the whole batch; with ``stream_keys`` (one int per row) row
+``b`` instead draws its hole errors and noise from the streams keyed by ``(seed,
+stream_keys[b])`` (:mod:`fuzzydsl.sim.streams`), the same numbers whatever the batch.
+A constant payload (``plant.tip_load.payload_kg``) hangs at the tip on top of the events.
+
 With ``batch == 1`` a pure-Python kernel (:mod:`fuzzydsl.sim.scalar`) does the same arithmetic
 an order of magnitude faster than numpy on tiny arrays; ``fast=False`` forces the numpy path.
 """
@@ -176,6 +181,7 @@ class Plant:
         batch: int | None = None,
         seed: int | None = 0,
         fast: bool | None = None,
+        stream_keys: Sequence[int] | None = None,
     ) -> None:
         if isinstance(robot, RobotConfig):
             robots = [robot] * (1 if batch is None else int(batch))
@@ -188,8 +194,19 @@ class Plant:
         self.robots: tuple[RobotConfig, ...] = tuple(robots)
         self.batch = len(robots)
         self.period_s = robots[0].controller.period_s
-        self._rng = np.random.default_rng(seed)
-        self.params: PlantParams = build_params(robots, self._rng)
+        self._noise = None
+        if stream_keys is None:
+            self._rng = np.random.default_rng(seed)
+            self.params: PlantParams = build_params(robots, self._rng)
+        else:  # per-robot streams keyed by (seed, key): see fuzzydsl.sim.streams
+            from fuzzydsl.sim import streams
+
+            keys = [int(k) for k in stream_keys]
+            if len(keys) != self.batch:
+                raise ValueError(f"{len(keys)} stream keys for a batch of {self.batch}")
+            self._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
+            self._rng = self._noise.gens[0]
+            self.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
         self._scalar = None
         if fast is not False and self.batch == 1:
             from fuzzydsl.sim.scalar import ScalarKernel
@@ -232,7 +249,7 @@ class Plant:
         """Mass (kg) hanging at each robot's tip at time ``t``, ``(B,)``."""
         ev = self.params.events
         on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
-        return (ev[:, :, 0] * on).sum(axis=1)
+        return (ev[:, :, 0] * on).sum(axis=1) + self.params.payload
 
     def reset(self) -> tuple[Measurement, TrueState]:
         """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
@@ -278,7 +295,8 @@ class Plant:
         pose = forward(bend, p.lengths)
         pitch, yaw, roll = pitch_yaw_roll(pose.tip_rotation)
         pitch_d, yaw_d, roll_d = np.degrees(pitch), np.degrees(yaw), np.degrees(roll)
-        z = self._rng.standard_normal((self.batch, NOISE_PER_STEP))
+        z = (self._rng.standard_normal((self.batch, NOISE_PER_STEP)) if self._noise is None
+             else self._noise.next())
         markers = np.concatenate([np.zeros((self.batch, 1, 3)), pose.section_ends], axis=1)
         markers = markers + p.sigma_pos[:, None, None] * z[:, :12].reshape(-1, 4, 3)
         meas = Measurement(self._t, markers, pitch_d + p.sigma_ang * z[:, 12],

@@ -131,6 +131,7 @@ class ScalarKernel:
         self.gravity = p.gravity[0].tolist()
         self.sigma_pos = float(p.sigma_pos[0])
         self.sigma_ang = float(p.sigma_ang[0])
+        self.payload = float(p.payload[0])
         self.set_events(p.events[0])
         self._cache: dict[tuple[bool, ...], tuple[list[list[float]], list[list[float]]]] = {}
         self._noise: list[list[float]] = []
@@ -143,8 +144,8 @@ class ScalarKernel:
     def mass(self, t: float) -> float:
         """Tip mass at time ``t``."""
         if not self.events:
-            return 0.0
-        return sum(m for m, on, off in self.events if on <= t < off)
+            return self.payload
+        return self.payload + sum(m for m, on, off in self.events if on <= t < off)
 
     # ------------------------------------------------------------- mechanics
     def _strains(self, w: list[float], y: list[float]) -> list[float]:
