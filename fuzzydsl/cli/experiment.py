@@ -26,6 +26,7 @@ from fuzzydsl.errors import FzError, Span
 EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
+    "robustness": "fuzzydsl.experiments.robustness",
     "table-v": "fuzzydsl.experiments.table_v",
 }
 
