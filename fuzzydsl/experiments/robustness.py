@@ -39,7 +39,7 @@ from fuzzydsl.robot.sampling import current_value
 
 HELP = "Monte-Carlo over plants sampled from the robot's robustness ranges (batched, Dask)"
 #: Robots per chunk when ``--chunk`` is not given (in process); on Dask the robots are split
-#: into about two chunks per worker, at most this many each.
+#: into one chunk per worker, at most this many each.
 DEFAULT_CHUNK = 1000
 #: The realised hole error, a derived column of the sensitivity table.
 HOLE_COLUMN = "hole_error_rms_deg"
@@ -56,11 +56,12 @@ def chunks_for(n: int, chunk: int) -> list[tuple[int, int]]:
 
 
 def default_chunk(n: int, workers: int, distributed: bool) -> int:
-    """In process: everything in one batch up to :data:`DEFAULT_CHUNK`; on Dask: about two
-    chunks per worker so that all workers are busy."""
+    """In process: everything in one batch up to :data:`DEFAULT_CHUNK`; on Dask: one chunk
+    per worker up to that size (a step of a batch costs nearly the same for 16 robots as for
+    64, so fewer, larger chunks are faster as long as every worker has one)."""
     if not distributed:
         return min(n, DEFAULT_CHUNK)
-    return max(1, min(DEFAULT_CHUNK, math.ceil(n / (2 * workers))))
+    return max(1, min(DEFAULT_CHUNK, math.ceil(n / workers)))
 
 
 def run_robustness(
@@ -246,8 +247,8 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument("--controller", default="flc", choices=CONTROLLERS,
                         help="the fuzzy controller or the PCC baseline (default flc)")
     parser.add_argument("--chunk", type=int, metavar="K",
-                        help="robots per batch (default: all, up to 1000; on Dask about two "
-                             "chunks per worker); the results do not depend on it")
+                        help="robots per batch (default: all, up to 1000; on Dask one chunk "
+                             "per worker); the results do not depend on it")
     parser.add_argument("--dask", metavar="local|ADDRESS",
                         help="run the chunks on Dask: 'local' starts a LocalCluster here, "
                              "tcp://host:8786 uses a running scheduler")

@@ -1,0 +1,116 @@
+"""Throughput of Monte-Carlo studies over plants.
+
+Run: ``python benchmarks/bench_robustness.py [--robots 1000] [--controller flc] [--quick]``.
+
+1. plant-steps per second of the batched plant for batches of 1, 64 and 1,000 sampled robots
+   (each with its own parameters and streams, as in ``experiment robustness``), for every plant
+   model this tree has (the Cosserat plant when ``plant.model=cosserat`` is accepted);
+2. ``--robots`` robots (default 1,000) through the whole dual loop (lead-in, settle, 60 s path:
+   7,501 periods) in this process, target <= 5 minutes on 2 cores;
+3. the same study on a Dask ``LocalCluster`` with one worker per core, against the in-process
+   run on the same cores (target: within 1.5x), and whether both gave identical numbers.
+
+``--quick`` shortens the dual loop to its first 6 s (for a smoke run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fuzzydsl.errors import FzError
+from fuzzydsl.experiments.batch_run import Study, make_plant, robot_config, robot_values
+from fuzzydsl.experiments.paths import TipPath, dual_loop
+from fuzzydsl.experiments.robustness import plant_model, run_robustness
+from fuzzydsl.robot import kinematics as kin
+from fuzzydsl.robot import load_robot
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _commands(robot, n: int) -> np.ndarray:
+    t = np.arange(n) * robot.controller.period_s
+    v = np.zeros((n, 3, 2))
+    v[:, 0, 0] = -2.5 + 0.5 * np.sin(t)
+    v[:, 0, 1] = 1.0 * np.cos(0.7 * t)
+    v[:, 1, 0] = 1.5 * np.sin(0.5 * t)
+    v[:, 1, 1] = -1.0
+    v[:, 2] = -0.5 * v[:, 0]
+    return kin.motor_from_ideal(v, robot)
+
+
+def plant_rate(robot, batch: int, steps: int) -> float:
+    """Plant-steps per second of a batch of sampled robots (best of 3)."""
+    study = Study(robot, robot.robustness.for_model(plant_model(robot)), dual_loop())
+    configs = [robot_config(study, robot_values(study, i)) for i in range(batch)]
+    plant = make_plant(configs, 0, list(range(batch)))
+    cmd = _commands(robot, steps)
+    best = float("inf")
+    for _ in range(3):
+        plant.reset()
+        start = time.perf_counter()
+        for u in cmd:
+            plant.step(u)
+        best = min(best, time.perf_counter() - start)
+    return batch * steps / best
+
+
+def main() -> None:
+    """Print the benchmark figures."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robot", default=str(ROOT / "robots" / "cr3.yaml"))
+    ap.add_argument("--robots", type=int, default=1000)
+    ap.add_argument("--controller", default="flc", choices=("flc", "pcc"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--no-dask", action="store_true")
+    args = ap.parse_args()
+    robot = load_robot(args.robot)
+    print(f"plant-steps per second ({robot.name}, sampled robots, per-robot streams)")
+    models = {"pcc": robot}
+    try:
+        models["cosserat"] = load_robot(args.robot, ["plant.model=cosserat"])
+    except FzError as err:
+        print(f"  cosserat plant: not available in this tree ({err.message})")
+    for name, rob in models.items():
+        for batch, steps in ((1, 300), (64, 200), (1000, 40)):
+            try:
+                rate = plant_rate(rob, batch, steps)
+            except FzError as err:
+                print(f"  {name:8s} plant: not available ({err.message})")
+                break
+            print(f"  {name:8s} plant, batch {batch:5d}: {rate:12,.0f} plant-steps/s")
+    path = dual_loop()
+    if args.quick:
+        keep = path.t_s <= 6.0
+        path = TipPath(path.name, path.t_s[keep], path.position_mm[keep], path.pitch_deg[keep],
+                       path.yaw_deg[keep], path.description)
+    n = args.robots
+    data, _ = run_robustness(robot, path, args.controller, n, chunk=min(n, 1000),
+                             worst_trace=False)
+    t_in = data["wall_time_s"]
+    print(f"{n} robots, {args.controller.upper()}, {path.name} ({data['steps_per_robot']} "
+          f"periods each), in process: {t_in:.1f} s ({data['plant_steps_per_s']:,.0f} "
+          f"plant-steps/s)  target <= 300 s for 1000; p95 RMSE "
+          f"{data['rmse_mm']['p95']:.3f} mm")
+    if args.no_dask:
+        return
+    from fuzzydsl.experiments.engines import DaskEngine
+
+    workers = os.cpu_count() or 1
+    start = time.perf_counter()
+    engine = DaskEngine("local", workers)
+    setup = time.perf_counter() - start
+    dd, _ = run_robustness(robot, path, args.controller, n, engine=engine, worst_trace=False)
+    t_dask = dd["wall_time_s"]
+    same = dd["per_robot_rmse_mm"] == data["per_robot_rmse_mm"]
+    print(f"Dask LocalCluster ({workers} workers, chunks of {dd['chunk']}): {t_dask:.1f} s "
+          f"(+{setup:.1f} s to start the cluster), {t_dask / t_in:.2f}x the in-process run "
+          f"(target <= 1.5x); identical per-robot RMSE: {'yes' if same else 'NO'}")
+
+
+if __name__ == "__main__":
+    main()
