@@ -43,11 +43,17 @@ def _commands(robot, n: int) -> np.ndarray:
     return kin.motor_from_ideal(v, robot)
 
 
-def plant_rate(robot, batch: int, steps: int) -> float:
-    """Plant-steps per second of a batch of sampled robots (best of 3)."""
+def plant_rate(robot, batch: int, steps: int, scalar: bool = False) -> float:
+    """Plant-steps per second of a batch of sampled robots (best of 3); ``scalar``: the
+    single-robot pure-Python kernel (``Plant``'s default for one robot)."""
     study = Study(robot, robot.robustness.for_model(plant_model(robot)), dual_loop())
     configs = [robot_config(study, robot_values(study, i)) for i in range(batch)]
-    plant = make_plant(configs, 0, list(range(batch)))
+    if scalar:
+        from fuzzydsl.sim import Plant
+
+        plant = Plant(configs, seed=0, stream_keys=list(range(batch)))
+    else:
+        plant = make_plant(configs, 0, list(range(batch)))
     cmd = _commands(robot, steps)
     best = float("inf")
     for _ in range(3):
@@ -76,13 +82,18 @@ def main() -> None:
     except FzError as err:
         print(f"  cosserat plant: not available in this tree ({err.message})")
     for name, rob in models.items():
-        for batch, steps in ((1, 300), (64, 200), (1000, 40)):
+        for batch, steps, scalar in ((1, 300, True), (1, 300, False), (64, 200, False),
+                                     (1000, 40, False)):
+            if scalar and name != "pcc":
+                continue
             try:
-                rate = plant_rate(rob, batch, steps)
+                rate = plant_rate(rob, batch, steps, scalar)
             except FzError as err:
                 print(f"  {name:8s} plant: not available ({err.message})")
                 break
-            print(f"  {name:8s} plant, batch {batch:5d}: {rate:12,.0f} plant-steps/s")
+            kind = "scalar kernel" if scalar else "numpy batch"
+            print(f"  {name:8s} plant, batch {batch:5d} ({kind:13s}): {rate:12,.0f} "
+                  "plant-steps/s")
     path = dual_loop()
     if args.quick:
         keep = path.t_s <= 6.0
@@ -93,9 +104,10 @@ def main() -> None:
                              worst_trace=False)
     t_in = data["wall_time_s"]
     print(f"{n} robots, {args.controller.upper()}, {path.name} ({data['steps_per_robot']} "
-          f"periods each), in process: {t_in:.1f} s ({data['plant_steps_per_s']:,.0f} "
-          f"plant-steps/s)  target <= 300 s for 1000; p95 RMSE "
-          f"{data['rmse_mm']['p95']:.3f} mm")
+          f"periods each), in process: {t_in:.1f} s wall, {data['chunk_cpu_time_s']:.1f} s "
+          f"CPU ({data['plant_steps_per_s']:,.0f} plant-steps/s)  target <= 300 s for 1000; "
+          f"p95 RMSE {data['rmse_mm']['p95']:.3f} mm; load average {os.getloadavg()[0]:.1f} "
+          f"on {os.cpu_count()} cores")
     if args.no_dask:
         return
     from fuzzydsl.experiments.engines import DaskEngine
@@ -108,8 +120,10 @@ def main() -> None:
     t_dask = dd["wall_time_s"]
     same = dd["per_robot_rmse_mm"] == data["per_robot_rmse_mm"]
     print(f"Dask LocalCluster ({workers} workers, chunks of {dd['chunk']}): {t_dask:.1f} s "
-          f"(+{setup:.1f} s to start the cluster), {t_dask / t_in:.2f}x the in-process run "
-          f"(target <= 1.5x); identical per-robot RMSE: {'yes' if same else 'NO'}")
+          f"wall (+{setup:.1f} s to start the cluster), {dd['chunk_cpu_time_s']:.1f} s CPU in "
+          f"the workers; wall {t_dask / t_in:.2f}x the in-process run (target <= 1.5x), CPU "
+          f"{dd['chunk_cpu_time_s'] / data['chunk_cpu_time_s']:.2f}x; identical per-robot "
+          f"RMSE: {'yes' if same else 'NO'}; load average {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -66,6 +66,7 @@ class ChunkResult:
     hole_error_rms_deg: np.ndarray   # (n,) realised RMS of the 12 hole-angle errors
     steps: int                       # control periods per robot
     wall_s: float
+    cpu_s: float                     # CPU time of the process that ran the chunk
     trace: dict[str, np.ndarray] | None = None
 
 
@@ -122,7 +123,7 @@ def run_chunk(study: Study, start: int, stop: int, trace: int | None = None,
     from fuzzydsl.control.pcc import PccController
     from fuzzydsl.experiments.path_following import DIVERGED_MM, targets
 
-    t_wall = time.perf_counter()
+    t_wall, t_cpu = time.perf_counter(), time.process_time()
     n = stop - start
     if n <= 0:
         raise ValueError("an empty chunk")
@@ -195,4 +196,5 @@ def run_chunk(study: Study, start: int, stop: int, trace: int | None = None,
         orientation_rmse_deg=np.where(finite, np.sqrt(sumsq_ang / count), np.nan)[:n],
         diverged=diverged, values=values,
         hole_error_rms_deg=np.sqrt((beta_err ** 2).mean(axis=1)),
-        steps=steps, wall_s=time.perf_counter() - t_wall, trace=tr)
+        steps=steps, wall_s=time.perf_counter() - t_wall,
+        cpu_s=time.process_time() - t_cpu, trace=tr)

@@ -15,10 +15,12 @@ robot reaches that rank); ``failure_rate``: the share of robots that diverged or
 above ``failure_rmse_mm`` (the YAML's ``robustness.failure_rmse_mm``, or ``--fail-rmse``);
 ``per_robot_rmse_mm`` (null = non-finite pose), ``per_robot_max_error_mm``,
 ``per_robot_diverged`` and ``sampled_parameters`` (name -> values), all in sample order;
-``hole_error_rms_deg``: each robot's realised RMS hole error; ``sensitivity``: per parameter the
-Spearman rank correlation with the RMSE (a diverged robot ranks highest) and its p-value, and a
-linear regression of the RMSE on the standardised parameters (coefficient = mm of RMSE per
-standard deviation of the parameter; ``r2``), finite robots only.
+``hole_error_rms_deg``: each robot's realised RMS hole error; ``wall_time_s`` of the study
+and ``chunk_cpu_time_s``, the CPU time of its chunks summed over the processes that ran them;
+``sensitivity``: per parameter the Spearman rank correlation with the RMSE (a diverged robot
+ranks highest) and its p-value, and a linear regression of the RMSE on the standardised
+parameters (coefficient = mm of RMSE per standard deviation of the parameter; ``r2``), finite
+robots only.
 """
 
 from __future__ import annotations
@@ -104,6 +106,7 @@ def run_robustness(
     values = np.zeros((robots, len(params)))
     holes = np.zeros(robots)
     steps = 0
+    cpu = 0.0
     bar = _bar(robots, path, robot, lead_in_s, settle_s, progress)
     start = time.perf_counter()
     try:
@@ -114,6 +117,7 @@ def run_robustness(
             diverged[sl], values[sl], holes[sl] = res.diverged, res.values, \
                 res.hole_error_rms_deg
             steps = res.steps
+            cpu += res.cpu_s
         wall = time.perf_counter() - start
         if bar is not None:
             bar.close()
@@ -153,6 +157,7 @@ def run_robustness(
         "steps_per_robot": steps,
         "plant_steps": steps * robots,
         "wall_time_s": wall,
+        "chunk_cpu_time_s": cpu,
         "plant_steps_per_s": steps * robots / wall if wall > 0 else None,
         "per_robot_rmse_mm": [_num(x) for x in rmse],
         "per_robot_max_error_mm": [_num(x) for x in max_err],

@@ -170,7 +170,13 @@ def test_in_process_chunked_and_dask_give_the_same_numbers() -> None:
     try:
         assert engine.workers == 2
         _assert_same(whole, _fields(engine.map(st, rb.chunks_for(n, 2))))
-        again = engine.run_one(st, 3, 4, trace=3)
+        # the same cluster by its address, as `--dask tcp://host:8786` reaches one
+        remote = DaskEngine(engine._cluster.scheduler_address)
+        try:
+            assert remote.name.startswith("dask tcp://") and remote.workers == 2
+            again = remote.run_one(st, 3, 4, trace=3)
+        finally:
+            remote.close()
     finally:
         engine.close()
     assert again.rmse_mm[0] == whole["rmse_mm"][3]
