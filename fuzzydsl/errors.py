@@ -26,6 +26,8 @@ class FzError(Exception):
     The CLI turns it into exit code 1 and never shows a traceback.
     """
 
+    severity = "error"
+
     def __init__(
         self,
         message: str,
@@ -41,7 +43,7 @@ class FzError(Exception):
 
     def render(self) -> str:
         where = f"{self.span}: " if self.span is not None else ""
-        text = f"{where}error: {self.message}"
+        text = f"{where}{self.severity}: {self.message}"
         if self.context:
             text += "\n" + self.context.rstrip("\n")
         if self.hint:
@@ -50,6 +52,13 @@ class FzError(Exception):
 
     def __str__(self) -> str:
         return self.render()
+
+
+class FzWarning(FzError):
+    """A diagnostic that does not stop a file from loading (``FILE:LINE:COL: warning: ...``):
+    something legal that is most likely not what was meant."""
+
+    severity = "warning"
 
 
 class FzErrors(FzError):

@@ -1,7 +1,9 @@
 """``fuzzydsl check FILE...``: parse and validate systems in any supported format.
 
 Prints every error found (``FILE:LINE:COL: error: ...``) and exits 1 if any file has one,
-0 when all files are valid.
+0 when all files are valid. Warnings (``FILE:LINE:COL: warning: ...``: a term that is 0 over
+its whole range, a property interval reaching past its input's range, a rule block without
+rules) are printed too but do not change the exit status.
 """
 
 from __future__ import annotations
@@ -9,7 +11,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from fuzzydsl.errors import FzError
+from pathlib import Path
+
+from fuzzydsl.errors import FzError, FzWarning
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -26,20 +30,39 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def check_file(path: str) -> FzError | None:
     """The error of one file, or None when it reads and validates."""
+    return diagnose(path)[0]
+
+
+def diagnose(path: str) -> tuple[FzError | None, list[FzWarning]]:
+    """(the error of one file or None, its warnings), warnings with their source line."""
     import fuzzydsl
+    from fuzzydsl.passes.validate import warnings
 
     try:
-        fuzzydsl.load(path)
+        system = fuzzydsl.load(path)
     except FzError as err:
-        return err
-    return None
+        return err, []
+    found = warnings(system)
+    if found and path.lower().endswith(".fz"):
+        from fuzzydsl.lang.syntax_errors import source_context
+
+        try:
+            lines = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            lines = ""
+        for w in found:
+            if w.span is not None and w.span.line > 0 and lines:
+                w.context = source_context(lines, w.span.line, w.span.column)
+    return None, found
 
 
 def run(args: argparse.Namespace) -> int:
     """Check every file; keep going after a bad one so all errors are shown."""
     status = 0
     for path in args.files:
-        err = check_file(path)
+        err, found = diagnose(path)
+        for w in found:
+            print(w.render(), file=sys.stderr)
         if err is not None:
             print(err.render(), file=sys.stderr)
             status = 1

@@ -3,8 +3,12 @@
 
 Writes a self-contained C99 header (no allocation, no I/O, only ``<math.h>``/``<stddef.h>``)
 that evaluates the system: ``PREFIX_eval(in, out)`` and ``PREFIX_eval_batch(in, out, n)``.
-The prefix defaults to the system name in snake case. Without ``-o`` the header goes to
-standard output.
+A system with a ``lock_previous`` output keeps its previous outputs in a state the caller owns:
+``PREFIX_state st; PREFIX_init(&st);`` then ``PREFIX_eval(&st, in, out)`` and
+``PREFIX_eval_batch(&st, in, out, n)``. The prefix defaults to the system name in snake case
+(made safe where it would be a reserved C name); an explicit ``--prefix`` is used exactly as
+given, or refused with the safe spelling when it would be reserved. Without ``-o`` the header
+goes to standard output.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "compile",
         help="compile a system to a C99 header",
-        description=__doc__,
+        description=(__doc__ or "").replace("``", ""),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("file", metavar="FILE", help="system file (.fz, .fll, .fis, .fcl, .json)")
@@ -31,8 +35,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--prefix", default=None, metavar="NAME",
                    help="name prefix of everything the header defines (default: system name)")
     p.add_argument("--tables", default="auto", choices=("auto", "always", "never"),
-                   help="precompute output terms on their grid into flash tables: auto (terms "
-                        "that cost exp/pow per point), always, never (smallest flash)")
+                   help="precompute integral outputs' terms on their grid into flash tables: "
+                        "auto (every shape except the piecewise-linear triangle, trapezoid and "
+                        "rectangle; linear, constant and function terms never), always, never "
+                        "(smallest flash)")
     p.add_argument("-o", "--output", default=None, metavar="OUT.h",
                    help="where to write the header (default: standard output)")
     p.set_defaults(func=run)

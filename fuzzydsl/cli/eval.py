@@ -5,6 +5,9 @@ standard input) whose header names the input variables, in any order. The result
 standard output: a header of output names, then one row per input row, each number printed
 with Python's shortest round-trip ``repr`` (``nan`` where no rule fired and the default is
 NaN). Rows are evaluated in order, so state such as ``lock_previous`` carries from row to row.
+A CSV with a header and no rows gives a header-only result. ``--ignore-extra-columns`` lets the
+CSV carry columns that are not inputs (an id, a timestamp); ``--with-inputs`` prints the input
+columns (as read, every column of the CSV) before the outputs.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 from fuzzydsl.errors import FzError, Span
@@ -32,6 +36,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--input", "-i", metavar="CSV", help="CSV file of inputs with a header row ('-': stdin)"
     )
+    p.add_argument("--ignore-extra-columns", action="store_true",
+                   help="skip CSV columns that are not input variables instead of refusing them")
+    p.add_argument("--with-inputs", action="store_true",
+                   help="print the input columns (every CSV column, as read) before the outputs")
     add_integration_options(p)
     p.set_defaults(func=run)
 
@@ -59,19 +67,32 @@ def run(args: argparse.Namespace) -> int:
     if args.input is not None and args.pairs:
         raise FzError("give inputs either as NAME=VALUE pairs or with --input, not both")
     if args.input is not None:
-        rows = read_csv_inputs(args.input, names)
+        table = read_csv_table(args.input, names, args.ignore_extra_columns)
+        rows = table.rows
+        in_header, in_cells = table.header, table.cells
     else:
         rows = [parse_pairs(args.pairs, names)]
+        in_header, in_cells = list(names), [[format_number(v) for v in rows[0]]]
     evaluator = fuzzydsl.compile(system, target="numpy")
     order = [names.index(n) for n in evaluator.input_names]
+    out = sys.stdout
+    header = list(evaluator.output_names)
+    if args.with_inputs:
+        clash = set(in_header) & set(header)
+        header = list(in_header) + [f"{n}_out" if n in clash else n for n in header]
+    out.write(",".join(_csv_field(h) for h in header) + "\n")
+    if not rows:
+        out.flush()
+        return 0
     x = np.asarray([[row[i] for i in order] for row in rows], dtype=float).reshape(
         len(rows), len(order)
     )
     y = np.asarray(evaluator.evaluate(x), dtype=float).reshape(len(rows), -1)
-    out = sys.stdout
-    out.write(",".join(evaluator.output_names) + "\n")
-    for values in y:
-        out.write(",".join(format_number(float(v)) for v in values) + "\n")
+    for k, values in enumerate(y):
+        fields = [format_number(float(v)) for v in values]
+        if args.with_inputs:
+            fields = [_csv_field(c) for c in in_cells[k]] + fields
+        out.write(",".join(fields) + "\n")
     out.flush()
     return 0
 
@@ -146,11 +167,34 @@ def _split_csv_line(line: str) -> list[tuple[str, int]]:
         i += 1  # skip the comma
 
 
-def read_csv_inputs(source: str, names: Sequence[str]) -> list[list[float]]:
-    """Rows of input values (ordered as ``names``) from a CSV file or ``-`` (stdin).
+def _csv_field(text: str) -> str:
+    """A CSV field, quoted where it holds a comma, a quote or surrounding spaces."""
+    if any(c in text for c in ',"\n') or text != text.strip():
+        return '"' + text.replace('"', '""') + '"'
+    return text
 
-    The header must name every input exactly once (any order, no other columns). Blank
-    lines are skipped. Errors point at ``FILE:LINE:COL``.
+
+@dataclass(frozen=True)
+class CsvInputs:
+    """A CSV of inputs: the values of ``names`` per row, and every column as written."""
+
+    rows: list[list[float]]
+    header: list[str]
+    cells: list[list[str]]
+
+
+def read_csv_inputs(source: str, names: Sequence[str],
+                    ignore_extra: bool = False) -> list[list[float]]:
+    """Rows of input values (ordered as ``names``) from a CSV file or ``-`` (stdin)."""
+    return read_csv_table(source, names, ignore_extra).rows
+
+
+def read_csv_table(source: str, names: Sequence[str], ignore_extra: bool = False) -> CsvInputs:
+    """The CSV file or ``-`` (stdin) of inputs.
+
+    The header must name every input exactly once (any order); other columns are refused
+    unless ``ignore_extra``. Blank lines are skipped; a header without rows gives no rows.
+    Errors point at ``FILE:LINE:COL``.
     """
     if source == "-":
         text, where = sys.stdin.read(), "<stdin>"
@@ -168,13 +212,16 @@ def read_csv_inputs(source: str, names: Sequence[str]) -> list[list[float]]:
     seen: dict[str, int] = {}
     for pos, (name, col) in enumerate(columns):
         span = Span(where, header_line, col)
-        if name not in names:
-            raise FzError(
-                f"column '{name}' is not an input variable", span,
-                hint="inputs: " + ", ".join(names),
-            )
         if name in seen:
             raise FzError(f"column '{name}' appears twice", span)
+        if name not in names:
+            if ignore_extra:
+                continue
+            raise FzError(
+                f"column '{name}' is not an input variable", span,
+                hint="inputs: " + ", ".join(names) + "; pass --ignore-extra-columns to skip "
+                "other columns",
+            )
         seen[name] = pos
     missing = [n for n in names if n not in seen]
     if missing:
@@ -183,6 +230,7 @@ def read_csv_inputs(source: str, names: Sequence[str]) -> list[list[float]]:
             Span(where, header_line, 1),
         )
     rows: list[list[float]] = []
+    cells: list[list[str]] = []
     for number, line in lines[1:]:
         fields = _split_csv_line(line)
         if len(fields) != len(columns):
@@ -195,6 +243,5 @@ def read_csv_inputs(source: str, names: Sequence[str]) -> list[list[float]]:
             for n in names
         ]
         rows.append(row)
-    if not rows:
-        raise FzError("the CSV has a header but no rows", Span(where, header_line, 1))
-    return rows
+        cells.append([f for f, _ in fields])
+    return CsvInputs(rows, [n for n, _ in columns], cells)

@@ -14,7 +14,7 @@ import difflib
 import math
 from collections.abc import Iterator, Mapping
 
-from fuzzydsl.errors import FzError, FzErrors, Span
+from fuzzydsl.errors import FzError, FzErrors, FzWarning, Span
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import (
     ACTIVATIONS,
@@ -31,7 +31,7 @@ from fuzzydsl.ir.names import (
     WEIGHTINGS,
     is_identifier,
 )
-from fuzzydsl.passes.tables import block_rules
+from fuzzydsl.passes.tables import row_rule
 from fuzzydsl.passes.validate_terms import check_term
 
 # Words the .fz grammar reads as keywords right after a term name, so a term so named could
@@ -42,6 +42,14 @@ RESERVED_TERM_NAMES: frozenset[str] = frozenset({
 })
 # A variable named like a hedge (or ``with``) could not name its variable in a table cell.
 RESERVED_VARIABLE_NAMES: frozenset[str] = frozenset(HEDGES) | {"with"}
+
+#: Messages about rule tables, in one place whatever reads the table (lang/tables.py today).
+TABLE_MESSAGES: dict[str, str] = {
+    "unknown_column": "column '{header}' is not a declared {side} variable, and its cell does "
+                      "not name one",
+    "empty_table": "rule table without rows",
+    "empty_block": "{label} has no rules",
+}
 
 _ACTIVATION_PARAMS: dict[str, tuple[int, int]] = {  # kind -> (min, max) number of params
     "general": (0, 0), "proportional": (0, 0), "first": (0, 2), "last": (0, 2),
@@ -204,15 +212,20 @@ class _Checker:
             elif a.comparison not in COMPARISONS:
                 self.report(f"unknown comparison {a.comparison!r}", at)
 
-    def rule(self, r: ir.Rule, b: ir.RuleBlock, label: str) -> None:
+    def rule(self, r: ir.Rule, b: ir.RuleBlock, label: str, origin: str = "rule",
+             skip: frozenset[str] = frozenset()) -> None:
+        """The checks of one rule, written as a rule or expanded from a table row (``origin``
+        says which in the messages); propositions on the columns in ``skip`` were reported
+        already and are not checked again."""
         if math.isnan(r.weight) or not 0.0 <= r.weight <= 1.0:
-            self.report(f"rule weight must be in [0, 1], got {r.weight!r}", r.span)
+            self.report(f"{origin} weight must be in [0, 1], got {r.weight!r}", r.span)
         uses_and = uses_or = False
         stack: list[ir.Antecedent] = [r.antecedent]
         while stack:  # explicit stack: antecedents may be long chains
             node = stack.pop()
             if isinstance(node, ir.Proposition):
-                self.proposition(node, consequent=False)
+                if node.variable not in skip:
+                    self.proposition(node, consequent=False)
             elif isinstance(node, ir.And):
                 uses_and = True
                 stack.extend((node.right, node.left))
@@ -221,22 +234,26 @@ class _Checker:
                 stack.extend((node.right, node.left))
             else:
                 self.report(f"not an antecedent: {type(node).__name__}", r.span)
+        joins = "joins inputs with" if origin == "table row" else "uses"
         if uses_and and b.conjunction is None:
-            self.report(f"rule uses 'and' but {label} sets no conjunction", r.span,
-                        "add e.g. 'and minimum' to the block")
+            self.report(f"{origin} {joins} 'and' but {label} sets no conjunction", r.span,
+                        "add e.g. 'and minimum' to the block (it has no default)")
         if uses_or and b.disjunction is None:
-            self.report(f"rule uses 'or' but {label} sets no disjunction", r.span,
-                        "add e.g. 'or maximum' to the block")
+            self.report(f"{origin} uses 'or' but {label} sets no disjunction", r.span,
+                        "add e.g. 'or maximum' to the block (it has no default)")
         if not r.consequents:
-            self.report("rule has no consequent", r.span)
+            self.report(f"{origin} has no consequent", r.span)
         needs_implication = False
         for c in r.consequents:
+            if c.variable in skip:
+                continue
             out = self.proposition(c, consequent=True)
             if isinstance(out, ir.OutputVariable) and out.defuzzifier is not None:
                 needs_implication |= out.defuzzifier.kind in INTEGRAL_DEFUZZIFIERS
         if needs_implication and b.implication is None:
-            self.report(f"rule concludes on an integral-defuzzified output but {label} sets no "
-                        "implication", r.span, "add e.g. 'implication minimum' to the block")
+            self.report(f"{origin} concludes on an integral-defuzzified output but {label} sets "
+                        "no implication", r.span,
+                        "add e.g. 'implication minimum' to the block (it has no default)")
 
     def proposition(self, p: ir.Proposition, consequent: bool
                     ) -> ir.InputVariable | ir.OutputVariable | None:
@@ -270,6 +287,20 @@ class _Checker:
                         suggest(p.term, names))
         return var
 
+    def label_cell(self, header: str, cell: ir.Cell, side: str, at: Span | None
+                   ) -> tuple[str, Span | None, str]:
+        """The error for a one-word cell under a header that is not a declared variable."""
+        hint = suggest(header, list(self.variables))
+        if hint is None:
+            pool = self.system.inputs if side == "input" else self.system.outputs
+            owner = next((v for v in pool if cell.term in {t.name for t in v.terms}),
+                         pool[0] if pool else None)
+            example = f"'{owner.name} {cell.term}'" if owner else f"'VARIABLE {cell.term}'"
+            hint = (f"under a label column each cell names its variable, e.g. {example}; or "
+                    f"head the column with the {side} variable's name")
+        return (TABLE_MESSAGES["unknown_column"].format(header=header, side=side),
+                cell.span or at, hint)
+
     def table(self, t: ir.RuleTable, b: ir.RuleBlock) -> None:
         span = t.span or b.span
         if not t.inputs or not t.outputs:
@@ -286,45 +317,21 @@ class _Checker:
             if all(c is None for c in row.inputs) or all(c is None for c in row.outputs):
                 self.report(f"table row {i} needs at least one input and one output cell", at)
                 continue
-            for header, cell in (*zip(t.inputs, row.inputs, strict=True),
-                                 *zip(t.outputs, row.outputs, strict=True)):
-                if cell is not None and cell.variable is None and header not in self.variables:
-                    self.report(f"column '{header}' is not a variable, so its cells must name "
-                                f"their variable (e.g. '{header}_x {cell.term}')", cell.span or at,
-                                suggest(header, list(self.variables)))
-                if cell is not None and cell.term == "any":
-                    self.report("write '/' for don't care in a table, not 'any'", cell.span or at)
+            for side, pairs in (("input", zip(t.inputs, row.inputs, strict=True)),
+                                ("output", zip(t.outputs, row.outputs, strict=True))):
+                for header, cell in pairs:
+                    if cell is not None and cell.variable is None and header not in self.variables:
+                        self.report(*self.label_cell(header, cell, side, at))
+                    if cell is not None and cell.term == "any":
+                        self.report("write '/' for don't care in a table, not 'any'",
+                                    cell.span or at)
             good.append(row)
-        bad_columns = {h for h in (*t.inputs, *t.outputs) if h not in self.variables}
-        rows_only = ir.RuleTable(t.inputs, t.outputs, tuple(good), t.span)
-        single = ir.RuleBlock(b.name, (rows_only,), b.conjunction, b.disjunction, b.implication)
-        for rule in block_rules(single):
-            self.rule_from_row(rule, b, bad_columns)
-
-    def rule_from_row(self, r: ir.Rule, b: ir.RuleBlock, bad_columns: set[str]) -> None:
-        # Columns already reported above are not reported again per cell.
+        bad_columns = frozenset(h for h in (*t.inputs, *t.outputs) if h not in self.variables)
         label = f"rule block '{b.name}'" if b.name else "rule block"
-        props: list[ir.Proposition] = []
-        node: ir.Antecedent = r.antecedent
-        while isinstance(node, ir.And):
-            props.append(node.right)  # type: ignore[arg-type]
-            node = node.left
-        props.append(node)  # type: ignore[arg-type]
-        if len(props) > 1 and b.conjunction is None:
-            self.report(f"table row joins inputs with 'and' but {label} sets no conjunction",
-                        r.span, "add e.g. 'and minimum' to the block")
-        for p in reversed(props):
-            if p.variable not in bad_columns:
-                self.proposition(p, consequent=False)
-        needs_implication = False
-        for c in r.consequents:
-            if c.variable not in bad_columns:
-                out = self.proposition(c, consequent=True)
-                if isinstance(out, ir.OutputVariable) and out.defuzzifier is not None:
-                    needs_implication |= out.defuzzifier.kind in INTEGRAL_DEFUZZIFIERS
-        if needs_implication and b.implication is None:
-            self.report(f"table row concludes on an integral-defuzzified output but {label} "
-                        "sets no implication", r.span)
+        for row in good:
+            rule = row_rule(t, row)
+            if rule is not None:  # the same checks as a rule written out
+                self.rule(rule, b, label, origin="table row", skip=bad_columns)
 
     # ------------------------------------------------------------ declarations
     def property(self, p: ir.Property) -> None:
@@ -408,3 +415,11 @@ def validate(system: ir.System,
         errors = sorted(checker.errors, key=lambda e: (e.span.line, e.span.column)
                         if e.span is not None else (0, 0))
         raise FzErrors(errors)
+
+
+def warnings(system: ir.System) -> list[FzWarning]:
+    """What is legal but most likely a mistake (see :mod:`fuzzydsl.passes.validate_ranges`),
+    for a system that :func:`validate` accepts."""
+    from fuzzydsl.passes.validate_ranges import warnings as _warnings
+
+    return _warnings(system)

@@ -8,7 +8,8 @@ For an output ``f`` and a point ``x`` of the input box (other inputs free unless
   :math:`f(-x) = -f(x)`). Inputs are drawn where both ``x_i`` and its mirror are in range.
 * ``even y in a [about m]``: :math:`f(\bar x) = f(x)`.
 * ``monotone increasing|decreasing y in a [over [lo, hi]]``: for ``u < v`` in ``[lo, hi]``
-  (default: the range), :math:`f(x|_{a=u}) \le f(x|_{a=v})` (resp. ``>=``).
+  (default: the range; an interval reaching past the range is tested as written),
+  :math:`f(x|_{a=u}) \le f(x|_{a=v})` (resp. ``>=``).
 * ``bounded y in [lo, hi]``: :math:`lo \le f(x) \le hi` (NaN -- no rule fired -- fails).
 * ``lipschitz y L [in a, b]``: :math:`|f(x) - f(x')| \le L \|x - x'\|_\infty` for ``x'`` differing
   from ``x`` only in the listed inputs (default: all).
@@ -242,9 +243,13 @@ def _monotone_case(system: ir.System, prop: ir.Property, box: _Box, tol: float):
     i = box.index(prop.inputs[0], prop)
     lo, hi = box.ranges[i]
     if prop.args:
-        lo, hi = max(lo, prop.args[0]), min(hi, prop.args[1])
+        # as written, also past the input's range (inputs are not clamped there unless
+        # lock_range; `check` warns about such an interval)
+        lo, hi = prop.args[0], prop.args[1]
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            lo, hi = max(lo, box.ranges[i][0]), min(hi, box.ranges[i][1])
     if lo > hi:
-        raise FzError("the monotone range does not meet the input's range", prop.span)
+        raise FzError("the monotone interval is empty", prop.span)
     v = _value(lo, hi, box.special[i])
     up = prop.direction != "decreasing"
 

@@ -134,7 +134,6 @@ CSV_ERRORS = [
     ("Service,FoodQuality\n1,abc\n", "2:3", "'abc' is not a number"),
     ("Service,FoodQuality\n\n1\n", "3:1", "expected 2 value(s), found 1"),
     ("Service,Service,FoodQuality\n1,2,3\n", "1:9", "appears twice"),
-    ("Service,FoodQuality\n", "1:1", "no rows"),
     ("", "", "empty CSV"),
 ]
 

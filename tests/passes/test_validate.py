@@ -301,7 +301,7 @@ def test_good_table() -> None:
     ("x | y => z\nlo => a", "table row 1 has 1 => 1 cells, the header 2 => 1"),
     ("x | y => z\n/ | / => a", "table row 1 needs at least one input and one output cell"),
     ("e | y => z\nlo | hi => a",
-     "column 'e' is not a variable, so its cells must name their variable (e.g. 'e_x lo')"),
+     "column 'e' is not a declared input variable, and its cell does not name one"),
     ("x | y => z\nlo | hii => a", "unknown term 'hii' in variable 'y'"),
     ("x | y => out\nlo | hi => x lo", "'x' is an input: a consequent must be an output variable"),
     ("lab | y => z\nq lo | hi => a", "unknown variable 'q'"),

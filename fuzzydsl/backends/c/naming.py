@@ -50,7 +50,7 @@ C_RESERVED: frozenset[str] = frozenset(
 # ``E[0-9A-Z]*`` only matter for macros exactly equal to a library one, which composed names
 # like ``ENGINE_N_INPUTS`` never are.)
 _RESERVED_PATTERNS: tuple[re.Pattern[str], ...] = (
-    re.compile(r"(is|to|str|mem|wcs|cr|atomic_|memory_|cnd_|mtx_|thrd_|tss_)[a-z]"),
+    re.compile(r"(is|to|str|mem|wcs)[a-z]|(cr|atomic|memory|cnd|mtx|thrd|tss)_[a-z]"),
 )
 
 # Longest prefix accepted. C99 only promises 31 significant characters of external names;
@@ -83,14 +83,29 @@ def mangle(name: str) -> str:
     return name
 
 
+def _why_reserved(name: str) -> str:
+    if name.startswith("_"):
+        return "a leading '_' is reserved at file scope"
+    if any(p.match(name) for p in _RESERVED_PATTERNS):
+        return "the C library reserves function names starting like this"
+    return "a C keyword or a library name"
+
+
 def c_prefix(system_name: str, prefix: str | None = None, span: Span | None = None) -> str:
     """The lower-case prefix of every generated name.
 
-    ``prefix`` (from ``--prefix``) is used as given once validated; otherwise the system name
-    in snake case. The result is mangled so that ``prefix_eval`` etc. are never reserved.
+    ``prefix`` (from ``--prefix``) is used exactly as given once validated, and refused (with
+    the safe spelling as a hint) where it would make reserved names; otherwise the system name
+    in snake case, mangled so that ``prefix_eval`` etc. are never reserved.
     """
     if prefix is not None:
         base = check_identifier(prefix, "prefix")
+        safe = mangle(base)
+        if safe != base:  # an explicit prefix is used as given or refused, never rewritten
+            raise FzError(
+                f"--prefix {base!r} would make reserved C names ({_why_reserved(base)})",
+                Span("<command line>"),
+                hint=f"choose another prefix, e.g. --prefix {safe}")
     else:
         base = snake(check_identifier(system_name, "system name", span))
     if len(base) > MAX_PREFIX:
