@@ -85,7 +85,7 @@ def _help(command: str) -> str:
 
 def test_compile_help_documents_the_lock_previous_signature() -> None:
     text = " ".join(_help("compile").split())
-    assert "PREFIX_state *st" in text and "PREFIX_init" in text
+    assert "PREFIX_eval(&st, in, out)" in text and "PREFIX_init(&st)" in text
 
 
 def test_compile_help_names_exactly_the_kinds_auto_tabulates() -> None:
