@@ -144,6 +144,16 @@ WEIGHTINGS: tuple[str, ...] = ("automatic", "takagi_sugeno", "tsukamoto")
 GRIDS: tuple[str, ...] = ("midpoint", "linspace")
 DEFAULT_RESOLUTION = 1000  # fuzzylite's default
 
+#: Optional settings and their defaults (fuzzylite's): the one list that docs/language.md,
+#: ``fmt`` (which leaves a setting at its default out) and the exports follow.
+SETTING_DEFAULTS: dict[str, object] = {
+    "description": "", "enabled": True, "lock_range": False, "height": 1.0,
+    "resolution": DEFAULT_RESOLUTION, "grid": "midpoint", "weighting": "automatic",
+    "default": float("nan"), "lock_previous": False, "activation": "general",
+}
+#: Settings without a default: required where the system uses them (``check`` says where).
+REQUIRED_WHERE_USED: tuple[str, ...] = ("defuzzify", "aggregate", "and", "or", "implication")
+
 ACTIVATIONS: tuple[str, ...] = (
     "general",
     "first",

@@ -171,7 +171,8 @@ class _Checker:
             if integral:
                 if o.aggregation is None:
                     self.report(f"output '{o.name}' has an integral defuzzifier ({d.kind}) but "
-                                "no aggregation", o.span, "add e.g. 'aggregate maximum'")
+                                "no aggregation", o.span,
+                                "add e.g. 'aggregate maximum' (it has no default)")
                 if not o.minimum < o.maximum and not math.isnan(o.minimum - o.maximum):
                     self.report(f"output '{o.name}': an integral defuzzifier needs a range of "
                                 f"positive width, got [{o.minimum:g}, {o.maximum:g}]", o.span)
