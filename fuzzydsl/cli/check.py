@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-
 from pathlib import Path
 
 from fuzzydsl.errors import FzError, FzWarning

@@ -16,6 +16,8 @@ from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.ir.names import HEDGES
+from fuzzydsl.messages import KEYWORD_ALIASES, PROPOSITION_FORM
 
 _V = "input x [0, 1] { term a = triangle(0, 0.5, 1) }\n"
 _O = "output y [0, 1] { term b = triangle(0, 0.5, 1) }\n"
@@ -282,6 +284,67 @@ def _lexeme(text: str, tok: Token) -> str:
 
 _KEYWORD_WORDS = frozenset({"and", "or", "then", "if", "is", "with"})
 
+def _keyword_hint(word: str, accepts: object) -> str | None:
+    """``did you mean 'defuzzify'?`` for a word written where keywords were expected."""
+    import difflib
+
+    from fuzzydsl.lang.parser import grammar
+
+    keywords: list[str] = []
+    for name in accepts or ():  # type: ignore[union-attr]
+        try:
+            pattern = grammar().get_terminal(str(name)).pattern
+        except KeyError:
+            continue
+        if pattern.type == "str" and pattern.value.isidentifier():
+            keywords.append(pattern.value)
+    if not keywords:
+        return None
+    alias = KEYWORD_ALIASES.get(word.lower())
+    if alias in keywords:
+        return f"did you mean '{alias}'?"
+    close = difflib.get_close_matches(word.lower(), keywords, n=1, cutoff=0.6)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+def _proposition_words(err: UnexpectedToken) -> list[Token] | None:
+    """The tokens of the proposition just reduced before the error, if the stack ends in one."""
+    from lark import Tree
+
+    parser = getattr(err, "interactive_parser", None)
+    stack = getattr(getattr(parser, "parser_state", None), "value_stack", None)
+    if not stack or not isinstance(stack[-1], Tree):
+        return None
+    node = stack[-1]
+    while isinstance(node, Tree) and node.data != "proposition" and node.children:
+        node = node.children[-1]  # the rightmost proposition of an and/or chain
+    if not isinstance(node, Tree) or node.data != "proposition":
+        return None
+    return [t for t in node.children if isinstance(t, Token)]
+
+
+def _missing_connective(err: UnexpectedToken) -> tuple[Token, str] | None:
+    """``x is hi y is big``: the word (``y``) before which an and/or/then is missing."""
+    words = _proposition_words(err)
+    if not words or len(words) < 4:
+        return None
+    for k in range(2, len(words)):
+        if str(words[k]) == "is":
+            second = words[k - 1]
+            head = " ".join(str(w) for w in words[: k - 1])
+            head = f"{words[0]} is {head.split(' ', 1)[1]}"
+            return second, (f"'{head}' is followed by '{second} is ...': write 'and', 'or' "
+                            f"or 'then' between them ({PROPOSITION_FORM})")
+    return None
+
+
+def _previous_token(err: UnexpectedToken) -> Token | None:
+    parser = getattr(err, "interactive_parser", None)
+    stack = getattr(getattr(parser, "parser_state", None), "value_stack", None)
+    if stack and isinstance(stack[-1], Token):
+        return stack[-1]
+    return None
+
 
 def _previous_word(err: UnexpectedToken) -> str | None:
     """The NAME token just before the error, if the parser state shows one."""
@@ -351,9 +414,24 @@ def syntax_error(err: UnexpectedInput, text: str, filename: str) -> FzError:
                 message = f"unexpected {found}"
                 hint = f"expected {_expected(err.accepts or err.expected)}"
             previous = _previous_word(err)
+            prev_tok = _previous_token(err)
+            missing = _missing_connective(err) if "THEN" in (err.accepts or ()) else None
             if previous in _KEYWORD_WORDS:
-                hint = (f"'{previous}' was read as a name here; a proposition is "
-                        "'VARIABLE is [HEDGE ...] TERM'")
+                hint = f"'{previous}' was read as a name here; {PROPOSITION_FORM}"
+            elif (previous in HEDGES and prev_tok is not None and tok.type == "NAME"
+                  and "IS" in (err.accepts or ())):
+                # `and not x is a`: the hedge came before the variable
+                line, column = prev_tok.line or line, prev_tok.column or column
+                message = (f"'{previous}' goes after 'is': write '{tok} is {previous} ...'")
+                hint = PROPOSITION_FORM
+            elif missing is not None:
+                word, hint = missing
+                line, column = word.line or line, word.column or column
+                message = f"missing 'and', 'or' or 'then' before '{word}'"
+            elif label is not None and ("'is'" in label or "proposition" in label):
+                hint = PROPOSITION_FORM
+            elif tok.type == "NAME":
+                hint = _keyword_hint(str(tok), err.accepts or err.expected) or hint
     else:  # pragma: no cover - Lark's LALR raises only the two above
         message, hint = "syntax error", None
     if line <= 0:

@@ -36,6 +36,12 @@ from fuzzydsl.ir.names import (
 from fuzzydsl.lang import tables
 from fuzzydsl.lang.literals import unquote
 
+#: The keyword a setting is written with, where it differs from its IR name.
+SETTING_KEYWORDS: dict[str, str] = {
+    "aggregation": "aggregate", "defuzzifier": "defuzzify", "conjunction": "and",
+    "disjunction": "or", "lint_epsilon": "lint epsilon", "args": "the interval or value",
+}
+
 
 @dataclass(frozen=True)
 class _Setting:
@@ -112,7 +118,8 @@ class FzTransformer(Transformer_NonRecursive):
         for item in items:
             if isinstance(item, _Setting):
                 if item.key in seen:
-                    self._problem(f"'{item.key}' is set twice in {what}", item.span,
+                    written = SETTING_KEYWORDS.get(item.key, item.key)
+                    self._problem(f"'{written}' is set twice in {what}", item.span,
                                   hint=f"first set at line {seen[item.key].span.line}")
                 seen[item.key] = item
         return seen

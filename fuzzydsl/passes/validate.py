@@ -31,6 +31,7 @@ from fuzzydsl.ir.names import (
     WEIGHTINGS,
     is_identifier,
 )
+from fuzzydsl.messages import PROPOSITION_FORM, TABLE_MESSAGES
 from fuzzydsl.passes.tables import row_rule
 from fuzzydsl.passes.validate_terms import check_term
 
@@ -42,14 +43,6 @@ RESERVED_TERM_NAMES: frozenset[str] = frozenset({
 })
 # A variable named like a hedge (or ``with``) could not name its variable in a table cell.
 RESERVED_VARIABLE_NAMES: frozenset[str] = frozenset(HEDGES) | {"with"}
-
-#: Messages about rule tables, in one place whatever reads the table (lang/tables.py today).
-TABLE_MESSAGES: dict[str, str] = {
-    "unknown_column": "column '{header}' is not a declared {side} variable, and its cell does "
-                      "not name one",
-    "empty_table": "rule table without rows",
-    "empty_block": "{label} has no rules",
-}
 
 _ACTIVATION_PARAMS: dict[str, tuple[int, int]] = {  # kind -> (min, max) number of params
     "general": (0, 0), "proportional": (0, 0), "first": (0, 2), "last": (0, 2),
@@ -268,13 +261,17 @@ class _Checker:
                         p.span)
         if "is" in p.hedges:
             # `x is a y is b`: the grammar read `a y is` as hedges; say what is likely wrong.
-            self.report(f"'is' in the middle of a proposition on '{p.variable}'", p.span,
-                        "is an 'and', 'or' or 'then' missing?")
+            words = (*p.hedges, p.term or "")
+            k = words.index("is")
+            before = words[k - 1] if k >= 1 else p.variable
+            self.report(f"missing 'and', 'or' or 'then' before '{before}' in the proposition on "
+                        f"'{p.variable}'", p.span,
+                        f"'is' in the middle of a proposition; {PROPOSITION_FORM}")
             return var
         for i, h in enumerate(p.hedges):
             if h not in HEDGES:
                 self.report(f"unknown hedge '{h}'", p.span, suggest(h, HEDGES) or (
-                    "a proposition is 'VARIABLE is [HEDGE ...] TERM'"))
+                    PROPOSITION_FORM))
             elif h == "any" and (consequent or i != len(p.hedges) - 1 or p.term is not None):
                 where = "in a consequent" if consequent else "except as the last word"
                 self.report(f"'any' cannot be used {where}", p.span)

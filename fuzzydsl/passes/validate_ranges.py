@@ -14,6 +14,7 @@ import numpy as np
 
 from fuzzydsl.errors import FzWarning
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.messages import TABLE_MESSAGES
 
 # Points per range when looking for a term's non-zero part (plus the term's breakpoints).
 _SAMPLES = 1001
@@ -73,8 +74,6 @@ def property_warnings(system: ir.System) -> list[FzWarning]:
 
 def block_warnings(system: ir.System) -> list[FzWarning]:
     """Rule blocks without any rule, tables without rows."""
-    from fuzzydsl.passes.validate import TABLE_MESSAGES
-
     out: list[FzWarning] = []
     for b in system.blocks:
         label = f"rule block '{b.name}'" if b.name else "rule block"

@@ -257,8 +257,9 @@ def test_bad_rules(rule: str, message: str) -> None:
 
 def test_hint_for_a_missing_and() -> None:
     (err,) = errors(GOOD.replace("if x is hi or y is lo", "if x is hi y is lo"))
-    assert err.message == "'is' in the middle of a proposition on 'x'"
-    assert err.hint == "is an 'and', 'or' or 'then' missing?"
+    assert err.message == "missing 'and', 'or' or 'then' before 'y' in the proposition on 'x'"
+    assert err.hint == ("'is' in the middle of a proposition; "
+                        "a proposition is 'VAR is [not] [HEDGE ...] TERM'")
 
 
 def test_antecedents_may_read_outputs_for_chained_systems() -> None:
