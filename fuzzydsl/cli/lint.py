@@ -1,6 +1,7 @@
 """``fuzzydsl lint FILE...``: check rule bases for holes, contradictions, redundancy, dead terms.
 
-Exit status 0 when no (unsuppressed) finding is left, 1 otherwise.
+Exit status 0 when no (unsuppressed) finding is left, 1 otherwise. ``--list`` prints the
+checks with a one-line description each.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 from fuzzydsl import settings
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.names import LINT_CHECKS
+from fuzzydsl.ir.names import LINT_CHECKS, LINT_DESCRIPTIONS
 
 
 def load_system(path: str) -> ir.System:
@@ -47,7 +48,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="check rule bases (incompleteness, contradictions, redundancy, unused terms)",
         description=__doc__,
     )
-    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("files", nargs="*", metavar="FILE")
+    p.add_argument("--list", action="store_true",
+                   help="list the checks with a one-line description and exit")
     p.add_argument(
         "--epsilon",
         type=_epsilon,
@@ -77,8 +80,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Lint every file; print findings; 1 if any file has an unsuppressed finding."""
+    from fuzzydsl.verify.findings import suggest_check
     from fuzzydsl.verify.lint import lint
 
+    if args.list:
+        width = max(len(c) for c in LINT_CHECKS)
+        for c in LINT_CHECKS:
+            print(f"{c:<{width}}  {LINT_DESCRIPTIONS[c]}")
+        return 0
+    if not args.files:
+        raise FzError("no file to lint", hint="give one or more FILEs, or --list for the checks")
     checks = tuple(args.check) if args.check else LINT_CHECKS
     results = []
     status = 0
@@ -114,7 +125,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"{path}: note: {note}")
         for s in report.unused_suppressions:
             where = s.span if s.span is not None else path
-            print(f"{where}: note: `allow {s.check} {s.target or ''}` matches no finding")
+            text = f"{where}: note: `allow {s.check} {s.target or ''}` matches no finding"
+            other = suggest_check(s, report.findings)
+            if other is not None:
+                text += f"; did you mean `allow {other} {s.target}`?"
+            print(text)
         if report.suppressed and not args.show_suppressed:
             print(f"{path}: {len(report.suppressed)} finding(s) suppressed (--show-suppressed)")
     if args.format == "json":

@@ -201,6 +201,20 @@ LINT_CHECKS: tuple[str, ...] = (
     "coverage_gap",
 )
 
+#: One line per lint check (``fuzzydsl lint --list``, docs/language.md).
+LINT_DESCRIPTIONS: dict[str, str] = {
+    "incomplete": "a point of the input box where no rule concluding an output fires above "
+                  "epsilon (witness given)",
+    "contradiction": "two rules with the same antecedent conclude different terms of an output",
+    "redundant": "a rule duplicates an earlier one (same antecedent and conclusions)",
+    "subsumed": "a rule whose antecedent is covered by a more general rule concluding the same",
+    "unused_term": "an input term that no enabled rule reads",
+    "unused_variable": "an output that no enabled rule concludes (it always takes its default)",
+    "unreached_term": "an output term that no enabled rule concludes",
+    "unread_input": "an input that no rule reads and no term formula depends on",
+    "coverage_gap": "a stretch of an input's range where no term reaches epsilon",
+}
+
 _CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])")
 
 

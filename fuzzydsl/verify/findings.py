@@ -101,3 +101,15 @@ def unused_suppressions(
     """Suppressions that silenced nothing (stale justifications worth deleting)."""
     used = {id(f.suppressed_by) for f in findings if f.suppressed_by is not None}
     return [s for s in suppressions if id(s) not in used]
+
+
+def suggest_check(sup: ir.Suppression, findings: Sequence[Finding]) -> str | None:
+    """For an ``allow`` that matched nothing: the check whose finding it would silence (the
+    same target under another check, e.g. ``unreached_term`` for an output term), or None."""
+    from dataclasses import replace as _replace
+
+    for f in findings:
+        if f.check != sup.check and sup.target is not None and matches(
+                _replace(sup, check=f.check), f):
+            return f.check
+    return None
