@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from fuzzydsl.errors import FzError, FzWarning
+from fuzzydsl.ir.nodes import System
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,15 +33,15 @@ def check_file(path: str) -> FzError | None:
     return diagnose(path)[0]
 
 
-def diagnose(path: str) -> tuple[FzError | None, list[FzWarning]]:
-    """(the error of one file or None, its warnings), warnings with their source line."""
+def diagnose(path: str) -> tuple[FzError | None, list[FzWarning], System | None]:
+    """(the error of one file or None, its warnings with their source line, the system)."""
     import fuzzydsl
     from fuzzydsl.passes.validate import warnings
 
     try:
         system = fuzzydsl.load(path)
     except FzError as err:
-        return err, []
+        return err, [], None
     found = warnings(system)
     if found and path.lower().endswith(".fz"):
         from fuzzydsl.lang.syntax_errors import source_context
@@ -52,14 +53,14 @@ def diagnose(path: str) -> tuple[FzError | None, list[FzWarning]]:
         for w in found:
             if w.span is not None and w.span.line > 0 and lines:
                 w.context = source_context(lines, w.span.line, w.span.column)
-    return None, found
+    return None, found, system
 
 
 def run(args: argparse.Namespace) -> int:
     """Check every file; keep going after a bad one so all errors are shown."""
     status = 0
     for path in args.files:
-        err, found = diagnose(path)
+        err, found, _ = diagnose(path)
         for w in found:
             print(w.render(), file=sys.stderr)
         if err is not None:

@@ -22,6 +22,9 @@ COMMANDS: tuple[str, ...] = (
     "fuzzydsl.cli.compile",
     "fuzzydsl.cli.lint",
     "fuzzydsl.cli.test",
+    "fuzzydsl.cli.watch",
+    "fuzzydsl.cli.build",
+    "fuzzydsl.cli.plot",
     "fuzzydsl.cli.experiment",
 )
 

@@ -401,6 +401,17 @@ class System:
     def output_names(self) -> tuple[str, ...]:
         return tuple(v.name for v in self.outputs)
 
+    # Notebooks show a system as its term plot (matplotlib imported only when asked).
+    def _repr_png_(self) -> bytes:
+        from fuzzydsl.plot import figure_bytes
+
+        return figure_bytes(self, "png")
+
+    def _repr_svg_(self) -> str:
+        from fuzzydsl.plot import figure_bytes
+
+        return figure_bytes(self, "svg").decode("utf-8")
+
 
 NODE_TYPES: tuple[type, ...] = (
     Num, Name, Unary, Binary, Call, Term, InputVariable, Defuzzifier, OutputVariable,
