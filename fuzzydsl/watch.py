@@ -133,6 +133,7 @@ class Watcher:
         self.clock = clock
         self.mtimes: dict[str, float | None] = {}
         self.builds: dict[str, Build] = {}
+        self.lint_cache: dict = {}  # incompleteness searches by what they depend on
 
     # ------------------------------------------------------------ paths
     def header_path(self, path: str) -> Path | None:
@@ -221,7 +222,9 @@ class Watcher:
         from fuzzydsl.verify.lint import lint
 
         try:
-            report = lint(system)
+            if len(self.lint_cache) > 4096:
+                self.lint_cache.clear()
+            report = lint(system, cache=self.lint_cache)
         except FzError as err:
             new.findings = {_key(err.render()): err.render()}
             return

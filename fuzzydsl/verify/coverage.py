@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
@@ -80,11 +81,25 @@ def coverage_findings(system: ir.System, eps: float) -> Iterator[Finding]:
             i = j + 1
 
 
+def content(node: object) -> object:
+    """A node's data without its spans (hashable), so that moved text compares equal."""
+    if isinstance(node, tuple):
+        return tuple(content(x) for x in node)
+    if hasattr(node, "__dataclass_fields__") and not isinstance(node, type):
+        return (type(node).__name__, *(content(getattr(node, f)) for f in ir.node_fields(node)))
+    return node
+
+
 def incompleteness_findings(
-    system: ir.System, eps: float, budget: int, seed: int, notes: list[str] | None = None
+    system: ir.System, eps: float, budget: int, seed: int, notes: list[str] | None = None,
+    cache: dict | None = None,
 ) -> Iterator[Finding]:
     """One incomplete finding per group of outputs (same concluding rules) with a hole; a
-    group that cannot be evaluated (rules reading outputs, formula terms) adds to ``notes``."""
+    group that cannot be evaluated (rules reading outputs, formula terms) adds to ``notes``.
+
+    ``cache`` (a dict kept by the caller, e.g. ``fuzzydsl watch``) remembers each group's
+    search by what it depends on (the inputs, the group's rules and block operators, eps,
+    budget, seed), so an edit elsewhere does not repeat it; results are the same as without."""
     if not system.inputs:
         return
     groups: dict[tuple[tuple[int, int], ...], list[ir.OutputVariable]] = {}
@@ -102,8 +117,19 @@ def incompleteness_findings(
     lo = np.array([b[0] for b in box])
     hi = np.array([b[1] for b in box])
     bps = [[p for t in v.terms for p in term_breakpoints(t)] for v in system.inputs]
+    inputs_key = content(system.inputs) if cache is not None else None
     for key, outs in groups.items():
         names = [o.name for o in outs]
+        memo = None
+        if cache is not None:
+            memo = (inputs_key, eps, budget, seed, tuple(
+                (content(b.conjunction), content(b.disjunction), content(b.activation),
+                 content(r)) for b, r in rulesets[key]))
+            if memo in cache:
+                res, reg = cache[memo]
+                if res is not None and reg is not None:
+                    yield _incomplete(system, outs, names, res, reg, lo, hi, eps)
+                continue
         try:
             f = max_activation(system, rulesets[key])
         except FzError as err:
@@ -114,31 +140,40 @@ def incompleteness_findings(
             f, lo, hi, bps, budget, seed, threshold=eps, starts=settings.REFINE_STARTS, floor=0.0
         )
         if res.value >= eps:
+            if cache is not None:
+                cache[memo] = (None, None)
             continue
         reg = region(f, res.x, lo, hi, eps)
-        narrowed = [
-            f"{v.name} = {_fmt(a)} only" if a == b else f"{v.name} in [{_fmt(a)}, {_fmt(b)}]"
-            for v, (a, b), v_lo, v_hi in zip(system.inputs, reg, lo, hi, strict=True)
-            if a > v_lo or b < v_hi
-        ]
-        around = ("; the hole spans " + ", ".join(narrowed) + " (others held)") if narrowed else (
-            "; every input can vary alone without leaving the hole"
-        )
-        how = (
-            f"{res.seeds_below} of {res.seeds} grid points"
-            if res.exhaustive
-            else f"{res.seeds_below} of {res.seeds} sampled points"
-        )
-        yield Finding(
-            "incomplete",
-            f"no rule concluding {', '.join(names)} fires above {_fmt(eps)}: largest activation "
-            f"{_fmt(res.value)} at the witness ({how} below){around}",
-            outs[0].span,
-            target=names[0],
-            also=tuple(names[1:]),
-            witness=tuple((v.name, float(x)) for v, x in zip(system.inputs, res.x, strict=True)),
-            value=res.value,
-        )
+        if cache is not None:
+            cache[memo] = (res, reg)
+        yield _incomplete(system, outs, names, res, reg, lo, hi, eps)
+
+
+def _incomplete(system: ir.System, outs: list[ir.OutputVariable], names: list[str], res: Any,
+                reg: Any, lo: np.ndarray, hi: np.ndarray, eps: float) -> Finding:
+    narrowed = [
+        f"{v.name} = {_fmt(a)} only" if a == b else f"{v.name} in [{_fmt(a)}, {_fmt(b)}]"
+        for v, (a, b), v_lo, v_hi in zip(system.inputs, reg, lo, hi, strict=True)
+        if a > v_lo or b < v_hi
+    ]
+    around = ("; the hole spans " + ", ".join(narrowed) + " (others held)") if narrowed else (
+        "; every input can vary alone without leaving the hole"
+    )
+    how = (
+        f"{res.seeds_below} of {res.seeds} grid points"
+        if res.exhaustive
+        else f"{res.seeds_below} of {res.seeds} sampled points"
+    )
+    return Finding(
+        "incomplete",
+        f"no rule concluding {', '.join(names)} fires above {_fmt(eps)}: largest activation "
+        f"{_fmt(res.value)} at the witness ({how} below){around}",
+        outs[0].span,
+        target=names[0],
+        also=tuple(names[1:]),
+        witness=tuple((v.name, float(x)) for v, x in zip(system.inputs, res.x, strict=True)),
+        value=res.value,
+    )
 
 
 _SHAPE_KINDS = frozenset(

@@ -39,13 +39,16 @@ def lint(
     budget: int = settings.DEFAULT_BUDGET,
     seed: int = settings.DEFAULT_SEED,
     checks: tuple[str, ...] = LINT_CHECKS,
+    cache: dict | None = None,
 ) -> LintReport:
     """Run the ``checks`` (default: all of :data:`fuzzydsl.ir.names.LINT_CHECKS`) on a system.
 
     ``epsilon``: activation/membership threshold of the incomplete and coverage_gap checks
     (None: the file's ``lint epsilon`` if it sets one, else the default);
     ``budget``: seed evaluations per output group of the incompleteness search; ``seed``: its
-    random seed (results are deterministic for a given seed).
+    random seed (results are deterministic for a given seed); ``cache``: a dict the caller keeps
+    between calls so that the incompleteness search is not repeated for outputs whose rules and
+    inputs did not change (``fuzzydsl watch``).
     """
     unknown = [c for c in checks if c not in LINT_CHECKS]
     if unknown:
@@ -59,7 +62,7 @@ def lint(
     if "coverage_gap" in checks:
         found += coverage_findings(system, epsilon)
     if "incomplete" in checks:
-        found += incompleteness_findings(system, epsilon, budget, seed, notes)
+        found += incompleteness_findings(system, epsilon, budget, seed, notes, cache)
     found = sorted(
         (f for f in found if f.check in checks),
         key=lambda f: (f.span.line, f.span.column) if f.span is not None else (0, 0),
