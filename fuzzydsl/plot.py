@@ -46,8 +46,13 @@ def _pyplot() -> Any:
 def _figure(rows: int, cols: int, width: float, height: float) -> tuple[Any, Any]:
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(width, height), layout="constrained")
+    # constrained layout is the tidiest but costs seconds on large grids of panels
+    small = rows * cols <= 12
+    fig = Figure(figsize=(width, height), layout="constrained" if small else None)
     axes = fig.subplots(rows, cols, squeeze=False)
+    if not small:
+        fig.subplots_adjust(left=0.06, right=0.98, top=1 - 0.8 / height, bottom=0.3 / height,
+                            hspace=0.75, wspace=0.25)
     return fig, axes
 
 
@@ -103,7 +108,9 @@ def draw_terms(ax: Any, v: ir.InputVariable | ir.OutputVariable) -> None:
         finite = np.isfinite(mu) & (mu > 0)
         if finite.any():
             k = int(np.argmax(np.where(finite, mu, -np.inf)))
-            ax.annotate(t.name, (x[k], min(float(mu[k]), 1.0)), ha="center", va="bottom",
+            at = (x[k] - x[0]) / (x[-1] - x[0]) if x[-1] > x[0] else 0.5
+            ha = "left" if at < 0.05 else "right" if at > 0.95 else "center"
+            ax.annotate(t.name, (x[k], min(float(mu[k]), 1.0)), ha=ha, va="bottom",
                         fontsize=7, color=line.get_color())
     kind = "input" if isinstance(v, ir.InputVariable) else "output"
     title = f"{kind} {v.name}"
@@ -119,9 +126,9 @@ def terms_figure(system: ir.System, variables: Sequence[str] | None = None,
                  width: float = 7.0) -> Any:
     """A figure with one panel per variable (all, or those named), terms over the range."""
     vs = _variables(system, variables)
-    cols = 1 if len(vs) < 3 else 2
+    cols = 1 if len(vs) < 3 else 2 if len(vs) <= 8 else 3
     rows = max(1, math.ceil(len(vs) / cols))
-    fig, axes = _figure(rows, cols, width, 1.6 * rows + 0.4)
+    fig, axes = _figure(rows, cols, width if cols < 3 else width * 1.3, 1.5 * rows + 0.5)
     for k, ax in enumerate(axes.ravel()):
         if k < len(vs):
             draw_terms(ax, vs[k])
@@ -270,30 +277,30 @@ def rule_view(system: ir.System, values: Mapping[str, float]) -> RuleView:
     rows: list[Any] = []
 
     class _Tracer(ReferenceEvaluator):
+        """The reference interpreter, recording each rule's degree and what it appended."""
+
         def _activate(self, block: ir.RuleBlock, rules: list[ir.Rule], r: Any) -> None:
             rows[:] = [r]
-            before = {o: len(acts) for o, acts in r.fuzzy.items()}
+            self._fired: dict[int, list[tuple[str, Any]]] = {}
             degrees = [rule.weight * self._degree(rule.antecedent, block, r) for rule in rules]
             super()._activate(block, rules, r)
-            # what each rule concluded, in trigger order (the activations appended per block)
-            appended = {o: acts[before[o]:] for o, acts in r.fuzzy.items()}
-            used = {o: 0 for o in appended}
             for rule, d in zip(rules, degrees, strict=True):
                 concl = []
-                fired = rule.enabled and d > 0
+                got = self._fired.get(id(rule), [])
                 for c in rule.consequents:
                     term = next((t for t in system.output(c.variable).terms
                                  if t.name == c.term), None)
-                    got = 0.0
-                    acts = appended.get(c.variable, [])
-                    if fired and used.get(c.variable, 0) < len(acts):
-                        a = acts[used[c.variable]]
-                        if a.term.name == c.term:
-                            got = a.degree
-                            used[c.variable] += 1
+                    match = next((a for o, a in got if o == c.variable
+                                  and a.term.name == c.term), None)
                     if term is not None:
-                        concl.append((c.variable, term, got))
+                        concl.append((c.variable, term, match.degree if match else 0.0))
                 records.append(FiredRule(rule, block.name, float(d), tuple(concl)))
+
+        def _trigger(self, rule: ir.Rule, degree: float, block: ir.RuleBlock, r: Any) -> None:
+            before = {o: len(acts) for o, acts in r.fuzzy.items()}
+            super()._trigger(rule, degree, block, r)
+            self._fired[id(rule)] = [(o, a) for o, acts in r.fuzzy.items()
+                                     for a in acts[before[o]:]]
 
     tracer = _Tracer(system)
     x = np.asarray([[float(values[n]) for n in names]])
