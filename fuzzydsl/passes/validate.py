@@ -356,7 +356,9 @@ class _Checker:
                 self.report(f"property {p.kind} takes at most one centre ('about C')", p.span)
         elif p.kind == "monotone":
             if p.direction not in ("increasing", "decreasing"):
-                self.report("property monotone needs 'increasing' or 'decreasing'", p.span)
+                directions = ("increasing", "decreasing")
+                self.report("property monotone needs 'increasing' or 'decreasing'", p.span,
+                            suggest(p.direction, directions) if p.direction else None)
             if len(p.inputs) != 1:
                 self.report("property monotone needs exactly one input ('in INPUT')", p.span)
             if p.args and (len(p.args) != 2 or not p.args[0] < p.args[1]):

@@ -145,3 +145,15 @@ def test_build_without_rules_directory_is_a_clear_error(tmp_path: Path, capsys,
     monkeypatch.chdir(tmp_path)
     assert main(["build"]) == 1
     assert "no rules directory rules" in capsys.readouterr().err
+
+
+def test_watch_plot_redraws_on_save(pd: Path, tmp_path: Path) -> None:
+    png = tmp_path / "terms.png"
+    w = Watcher([str(pd)], plot=str(png), out=io.StringIO())
+    w.poll()
+    first = png.stat().st_mtime_ns
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    save(pd, pd.read_text().replace("term Z = triangle(-0.5, 0, 0.5)",
+                                    "term Z = triangle(-0.4, 0, 0.4)", 1))
+    w.poll()
+    assert png.stat().st_mtime_ns != first
