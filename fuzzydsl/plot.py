@@ -43,6 +43,11 @@ def _pyplot() -> Any:
     return plt
 
 
+def _xlim(ax: Any, lo: float, hi: float) -> None:
+    if math.isfinite(lo) and math.isfinite(hi) and hi > lo:  # a point range: let mpl choose
+        ax.set_xlim(lo, hi)
+
+
 def _figure(rows: int, cols: int, width: float, height: float) -> tuple[Any, Any]:
     from matplotlib.figure import Figure
 
@@ -384,7 +389,7 @@ def rules_figure(system: ir.System, values: Mapping[str, float],
                     mu = np.broadcast_to(np.asarray(term_membership(term, x), float), x.shape)
                 a.plot(x, mu, lw=0.6, color="0.6")
                 a.fill_between(x, 0, np.minimum(mu, got), color="tab:blue", alpha=0.6)
-            a.set_xlim(o.minimum, o.maximum)
+            _xlim(a, o.minimum, o.maximum)
     axes[0, 0].set_title("firing degree", fontsize=7)
     for c, o in enumerate(outs, start=1):
         axes[0, c].set_title(o.name, fontsize=7)
@@ -401,7 +406,7 @@ def rules_figure(system: ir.System, values: Mapping[str, float],
         value = view.outputs[o.name]
         if math.isfinite(value):
             a.axvline(value, color="tab:red", lw=1.5)
-        a.set_xlim(o.minimum, o.maximum)
+        _xlim(a, o.minimum, o.maximum)
         a.set_title(f"{o.name} = {value:.4g}", fontsize=7)
         a.set_xlabel(view.note.get(o.name, ""), fontsize=6)
         a.tick_params(labelsize=6)
