@@ -33,6 +33,8 @@ def main() -> int:
     ap.add_argument("--interval", type=float, default=0.2)
     args = ap.parse_args()
     src = Path(args.file).read_text()
+    edits: list = []
+    lines_of: list[str] = []
     with tempfile.TemporaryDirectory() as tmp:
         copy = Path(tmp) / Path(args.file).name
         copy.write_text(src)
@@ -104,7 +106,33 @@ def main() -> int:
         finally:
             proc.terminate()
             proc.wait(timeout=10)
+        cpu_times(copy, edits, lines_of, args.saves)
     return 0
+
+
+def cpu_times(copy: Path, edits: list, lines_of: list[str], saves: int) -> None:
+    """The same edits rebuilt in this process, timed in CPU seconds of this process: what a
+    save costs on an idle core, independent of the machine's load."""
+    import io
+
+    from fuzzydsl.watch import Watcher
+
+    copy.write_text("\n".join(lines_of))
+    w = Watcher([str(copy)], test=True, out=io.StringIO(), clock=time.process_time)
+    w.poll()
+    for label, line, m in edits:
+        fast, props = [], []
+        for k in range(saves):
+            edited = list(lines_of)
+            new = repr(float(m.group(1)) + 0.01 * (k + 1))
+            edited[line] = lines_of[line][: m.start(1)] + new + lines_of[line][m.end(1):]
+            copy.write_text("\n".join(edited))
+            b = w.rebuild(str(copy))
+            fast.append(b.times["fast"])
+            props.append(b.times["properties"])
+        print(f"CPU time per save ({label} edit): check+lint+C median "
+              f"{statistics.median(fast):.3f} s, properties median "
+              f"{statistics.median(props):.3f} s")
 
 
 if __name__ == "__main__":
