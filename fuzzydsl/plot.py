@@ -382,7 +382,9 @@ def rules_figure(system: ir.System, values: Mapping[str, float],
                 if out_name != o.name:
                     continue
                 if term.kind in _SHAPELESS or term.kind == "constant":
-                    a.text(0.5, 0.5, f"{term.name}: w={got:.3g}", fontsize=6, ha="center",
+                    what = (f"{term.name} = {term.params[0]:g}" if term.kind == "constant"
+                            else f"{term.name} ({term.kind})")
+                    a.text(0.5, 0.5, f"{what}: w={got:.3g}", fontsize=6, ha="center",
                            va="center", transform=a.transAxes)
                     continue
                 with np.errstate(all="ignore"):
