@@ -144,6 +144,16 @@ WEIGHTINGS: tuple[str, ...] = ("automatic", "takagi_sugeno", "tsukamoto")
 GRIDS: tuple[str, ...] = ("midpoint", "linspace")
 DEFAULT_RESOLUTION = 1000  # fuzzylite's default
 
+#: Optional settings and their defaults (fuzzylite's): the one list that docs/language.md,
+#: ``fmt`` (which leaves a setting at its default out) and the exports follow.
+SETTING_DEFAULTS: dict[str, object] = {
+    "description": "", "enabled": True, "lock_range": False, "height": 1.0,
+    "resolution": DEFAULT_RESOLUTION, "grid": "midpoint", "weighting": "automatic",
+    "default": float("nan"), "lock_previous": False, "activation": "general",
+}
+#: Settings without a default: required where the system uses them (``check`` says where).
+REQUIRED_WHERE_USED: tuple[str, ...] = ("defuzzify", "aggregate", "and", "or", "implication")
+
 ACTIVATIONS: tuple[str, ...] = (
     "general",
     "first",
@@ -190,6 +200,20 @@ LINT_CHECKS: tuple[str, ...] = (
     "unread_input",
     "coverage_gap",
 )
+
+#: One line per lint check (``fuzzydsl lint --list``, docs/language.md).
+LINT_DESCRIPTIONS: dict[str, str] = {
+    "incomplete": "a point of the input box where no rule concluding an output fires above "
+                  "epsilon (witness given)",
+    "contradiction": "two rules with the same antecedent conclude different terms of an output",
+    "redundant": "a rule duplicates an earlier one (same antecedent and conclusions)",
+    "subsumed": "a rule whose antecedent is covered by a more general rule concluding the same",
+    "unused_term": "an input term that no enabled rule reads",
+    "unused_variable": "an output that no enabled rule concludes (it always takes its default)",
+    "unreached_term": "an output term that no enabled rule concludes",
+    "unread_input": "an input that no rule reads and no term formula depends on",
+    "coverage_gap": "a stretch of an input's range where no term reaches epsilon",
+}
 
 _CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])")
 
