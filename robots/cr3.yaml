@@ -47,15 +47,21 @@ controller:
   gains:
     # paper, Section IV: k1 = k3 = k6 = k8 = 0.01, k2 = k4 = k7 = "k9" = 0.003; "k9" is a
     # misprint for k5 (Eq. 8 has k1..k8): base X/Y 0.01, base Z 0.003, middle X/Y 0.003,
-    # middle Z 0.01.
-    k1: 0.01
-    k2: 0.003
-    k3: 0.01
-    k4: 0.003
+    # middle Z 0.01. Deviation (issue 11, documented beside Table III in rules/cr3/flc.fz):
+    # with the paper's gains the Z loop is ~10x slower than X/Y (a mm of middle-section cable
+    # moves the tip ~2 mm in Z but ~20 mm in X/Y), so every path that moves in Z lags by
+    # 0.5-1 mm. Z gains doubled on the middle (k6 = k8 = 0.02) and tripled on the base
+    # (k2 = k4 = 0.01, so the base takes a share of the Z motion and the middle does not
+    # saturate first), base X/Y raised by half (k1 = k3 = 0.015) to keep the X/Y loop ahead
+    # of the Z loop's cross-talk. Middle X/Y as printed.
+    k1: 0.015
+    k2: 0.01
+    k3: 0.015
+    k4: 0.01
     k5: 0.003
-    k6: 0.01
+    k6: 0.02
     k7: 0.003
-    k8: 0.01
+    k8: 0.02
   # paper: "a tiny value" with delta5 < 0 and delta6 < 0 (category I of Table I). 0.02 mm of
   # cable is 0.23 deg of middle-section bending at r = 5 mm: well below the sensor noise.
   delta5_mm: -0.02

@@ -18,7 +18,10 @@ Each control period (incremental loop, feedback = tip pose only):
    and the tip section's orientation outputs are scaled by ``k9 = k10`` (the paper gives none;
    :attr:`FlcSettings.orientation_gain`);
 4. the increments are added to the ideal displacements (antagonists ``Δl3 = −Δl1`` ... follow
-   from the ideal-to-actual mapping, Eq. 5), each section's bend is kept within its limit, and
+   from the ideal-to-actual mapping, Eq. 5), each section's *actual* bend is kept within its
+   physical limit (the commanded bend within the limit divided by the ratio of actual to
+   commanded bending, estimated each period from the measured tip:
+   :meth:`FuzzyController.estimate_efficiency`), and
    the ideal displacements become the 12 motor displacements by the ideal-to-actual mapping of
    each section (Eqs. 1-5) with the paper's routing compensation: the middle section follows
    the base, the tip section does not (III.C), ``kinematics.motor_from_ideal``.
@@ -61,7 +64,17 @@ class FlcSettings:
 
     ``orientation_gain``: k9 = k10 for the tip section's Δl9/Δl10 (mm per period at output 1);
     the paper lists no such gain, 0.01 matches the largest gain of Eq. (8).
-    ``bend_margin``: fraction of each section's ``max_bending_deg`` the controller may command.
+    ``bend_margin``: fraction of each section's ``max_bending_deg`` the *actual* section may
+    reach. The elastic cables make the robot bend less than commanded (by ~15-20 % on the cr3
+    plant near the limits), so a cap on the commanded bend at the physical limit would keep
+    the low part of the workspace out of reach; the cap is instead the physical limit divided
+    by the estimated ratio of actual to commanded bending (``efficiency``, below).
+    ``efficiency_gain``: per period, the fraction of the error of that ratio the estimator
+    corrects (a first-order filter of ~``period / gain`` = 0.5 s at 100 Hz: it averages out
+    the sensor noise). ``efficiency_range``: the estimate is kept in this interval (no
+    estimate outside it is plausible for a cable-driven section; 1 = rigid cables).
+    ``efficiency_scale_mm``: how far (mm) the tip must move per unit of the ratio before the
+    estimator trusts the measurement (near the straight pose the tip barely depends on it).
     ``motor_resolution_mm``: the motor commands are whole multiples of this (a drive counts
     encoder steps; 0 = exact). 1 nm is far below anything that matters for control, and it
     makes a run reproducible across evaluators: the NumPy and C backends differ in the last
@@ -70,15 +83,21 @@ class FlcSettings:
     """
 
     orientation_gain: float = 0.01
-    bend_margin: float = 0.95
+    bend_margin: float = 1.0
     motor_resolution_mm: float = 1e-6
+    efficiency_gain: float = 0.02
+    efficiency_range: tuple[float, float] = (0.5, 1.2)
+    efficiency_scale_mm: float = 5.0
 
 
 @dataclass(frozen=True)
 class FlcState:
-    """The controller's memory: ideal displacements ``(B, 3, 2)`` (mm) of base, middle, tip."""
+    """The controller's memory: ideal displacements ``(B, 3, 2)`` (mm) of base, middle, tip,
+    and the estimated ratio of actual to commanded bending ``(B,)`` (None: not estimated yet,
+    taken as 1)."""
 
     ideal_mm: np.ndarray
+    efficiency: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -186,20 +205,53 @@ class FuzzyController:
         """Eq. (8): ideal-displacement increments ``(B, 3, 2)`` mm from outputs ``(B, 10)``."""
         return (outputs @ self._gain.T).reshape(-1, 3, 2)
 
-    def limit(self, v: np.ndarray) -> np.ndarray:
-        """Keep each section's own bend within its limit (the tip's own bend is
-        ``v_tip − v_base − v_mid`` since its cables are not compensated)."""
-        lim = self._limit_mm
+    def own_bends(self, v: np.ndarray) -> np.ndarray:
+        """Each section's own commanded bend ``(B, 3, 2)`` rad from ideal displacements: the
+        tip's cables are not compensated, so it bends by ``v_tip − v_base − v_mid``."""
+        own = v.copy()
+        own[:, 2] = v[:, 2] - v[:, 0] - v[:, 1]
+        return kinematics.bend_from_ideal(own, self.robot.geometry.cable_hole_radius_mm)
+
+    def estimate_efficiency(self, state: FlcState, fb: Feedback) -> np.ndarray:
+        """Update the ratio ``eta`` of actual to commanded bending ``(B,)`` from the tip.
+
+        The tip was measured with the robot at the current command; the PCC tip of the
+        commanded bends scaled by ``eta`` should be there. One filtered Gauss-Newton step on
+        the scalar ``eta`` per period (weighted down where the tip hardly depends on it,
+        i.e. near the straight pose). Only the limit below reads it: the rules stay
+        model-less; this is the physical bending limit seen through what the controller can
+        observe (the tip position and its own command)."""
+        s = self.settings
+        b = state.ideal_mm.shape[0]
+        eta = np.ones(b) if state.efficiency is None else state.efficiency
+        w = self.own_bends(state.ideal_mm)
+        h = 1e-3
+        probe = np.stack([eta, eta + h], axis=1)[..., None, None] * w[:, None]
+        tips = kinematics.forward(probe, self.robot.geometry.lengths_mm).tip_position
+        jac = (tips[:, 1] - tips[:, 0]) / h                                  # (B, 3)
+        res = np.asarray(fb.tip_position_mm, dtype=float).reshape(-1, 3) - tips[:, 0]
+        step = (jac * res).sum(-1) / ((jac * jac).sum(-1) + s.efficiency_scale_mm ** 2)
+        lo, hi = s.efficiency_range
+        return np.clip(eta + s.efficiency_gain * step, lo, hi)
+
+    def limit(self, v: np.ndarray, efficiency: np.ndarray | None = None) -> np.ndarray:
+        """Keep each section's own *actual* bend within its limit: the commanded bend within
+        ``limit / efficiency`` (the tip's own bend is ``v_tip − v_base − v_mid`` since its
+        cables are not compensated)."""
+        lim = self._limit_mm[None, :]
+        if efficiency is not None:
+            lim = lim / np.asarray(efficiency, dtype=float).reshape(-1, 1)
+        lim = np.broadcast_to(lim, (v.shape[0], 3))
         n01 = np.sqrt((v[:, :2] * v[:, :2]).sum(-1))               # (B, 2)
-        if (n01 > lim[:2]).any():
-            scale = np.where(n01 > lim[:2], lim[:2] / np.where(n01 > 0, n01, 1.0), 1.0)
+        if (n01 > lim[:, :2]).any():
+            scale = np.where(n01 > lim[:, :2], lim[:, :2] / np.where(n01 > 0, n01, 1.0), 1.0)
             v = v.copy()
             v[:, :2] *= scale[..., None]
         below = v[:, 0] + v[:, 1]
         own = v[:, 2] - below
         n2 = np.sqrt((own * own).sum(-1))                          # (B,)
-        if (n2 > lim[2]).any():
-            scale2 = np.where(n2 > lim[2], lim[2] / np.where(n2 > 0, n2, 1.0), 1.0)
+        if (n2 > lim[:, 2]).any():
+            scale2 = np.where(n2 > lim[:, 2], lim[:, 2] / np.where(n2 > 0, n2, 1.0), 1.0)
             v = v.copy()
             v[:, 2] = own * scale2[:, None] + below
         return v
@@ -213,6 +265,7 @@ class FuzzyController:
     def step(self, state: FlcState, fb: Feedback, target: Target) -> tuple[FlcState, np.ndarray]:
         """One control period: new state and motor displacements ``(B, 12)`` mm."""
         out = self.evaluate(self.inputs(state, fb, target))
-        v = self.limit(state.ideal_mm + self.increments(out))
-        return FlcState(v), self.motor(v)
+        eta = self.estimate_efficiency(state, fb)
+        v = self.limit(state.ideal_mm + self.increments(out), eta)
+        return FlcState(v, eta), self.motor(v)
 

@@ -28,13 +28,14 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path as FsPath
+from typing import Any
 
 import numpy as np
 
 from fuzzydsl.errors import FzError, Span
 
 CSV_COLUMNS: tuple[str, ...] = ("t", "x", "y", "z", "pitch", "yaw")
-BUILTIN: tuple[str, ...] = ("circle", "dual-loop")
+BUILTIN: tuple[str, ...] = ("circle", "dual-loop", "helix", "steps")
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,119 @@ def dual_loop(
     return _sampled("dual-loop", desc, period_s, rate_hz, fn)
 
 
+def helix(
+    radius_mm: float = 10.0, top_mm: float = 162.0, drop_mm: float = 4.0, turns: float = 2.0,
+    period_s: float = 30.0, rate_hz: float = 100.0,
+) -> TipPath:
+    """A descending helix about the base axis: ``turns`` turns of ``period_s`` each, from
+    ``top_mm`` down by ``drop_mm`` at a constant rate, starting at +X, orientation 0."""
+    w = 2.0 * math.pi / period_s
+    total = turns * period_s
+
+    def fn(t: np.ndarray) -> np.ndarray:
+        return np.stack([radius_mm * np.cos(w * t), radius_mm * np.sin(w * t),
+                         top_mm - drop_mm * t / total], -1)
+
+    speed = math.hypot(radius_mm * w, drop_mm / total)
+    desc = (f"helix r={radius_mm:g} mm from z={top_mm:g} down {drop_mm:g} mm in {turns:g} "
+            f"turns of {period_s:g} s ({speed:.2f} mm/s)")
+    return _sampled("helix", desc, total, rate_hz, fn)
+
+
+#: The corners of :func:`steps`: 5 mm steps along +X, +Y, -Z, -X, +Z (mm).
+STEP_POINTS: tuple[tuple[float, float, float], ...] = (
+    (5.0, 0.0, 163.5), (10.0, 0.0, 163.5), (10.0, 5.0, 163.5), (10.0, 5.0, 158.5),
+    (5.0, 5.0, 158.5), (5.0, 5.0, 163.5))
+#: How fast a step is (the target jumps within this time), s.
+STEP_RISE_S = 1e-3
+
+
+def steps(points: tuple[tuple[float, float, float], ...] = STEP_POINTS, hold_s: float = 6.0
+          ) -> TipPath:
+    """Point-to-point steps: the target holds each point for ``hold_s`` and jumps to the next
+    (within :data:`STEP_RISE_S`); orientation 0. ``step_times`` of the path: the jumps."""
+    pts = np.asarray(points, dtype=float)
+    t = [0.0]
+    pos = [pts[0]]
+    for i in range(1, len(pts)):
+        t += [i * hold_s, i * hold_s + STEP_RISE_S]
+        pos += [pts[i - 1], pts[i]]
+    t.append(len(pts) * hold_s)
+    pos.append(pts[-1])
+    zeros = np.zeros(len(t))
+    size = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    desc = (f"{len(pts) - 1} steps of {size.min():g}-{size.max():g} mm (+X, +Y, -Z, -X, +Z "
+            f"by default), each held {hold_s:g} s")
+    return TipPath("steps", np.array(t), np.array(pos), zeros, zeros.copy(), desc)
+
+
+def step_times(path: TipPath) -> np.ndarray:
+    """Times of the jumps of a :func:`steps` path (where the target moves within
+    :data:`STEP_RISE_S`)."""
+    dt = np.diff(path.t_s)
+    moved = np.linalg.norm(np.diff(path.position_mm, axis=0), axis=1) > 0
+    return path.t_s[:-1][(dt <= STEP_RISE_S * 1.0001) & moved]
+
+
+def min_jerk(waypoints: np.ndarray, max_speed_mm_s: float = 3.0, hold_s: float = 1.0,
+             rate_hz: float = 100.0, name: str = "waypoints", description: str = "") -> TipPath:
+    """Through ``waypoints (K, 3)``: a minimum-jerk segment from each to the next, timed so
+    that its peak speed (1.875 x the mean) is ``max_speed_mm_s``, each point held
+    ``hold_s``; orientation 0."""
+    wp = np.asarray(waypoints, dtype=float)
+    ts: list[np.ndarray] = []
+    ps: list[np.ndarray] = []
+    t0 = 0.0
+    for a, b in zip(wp[:-1], wp[1:], strict=True):
+        d = float(np.linalg.norm(b - a))
+        dur = max(1.875 * d / max_speed_mm_s, 1.0 / rate_hz)
+        n = max(2, int(round(dur * rate_hz)) + 1)
+        s = np.linspace(0.0, 1.0, n)
+        blend = s ** 3 * (10 - 15 * s + 6 * s * s)
+        ts.append(t0 + s * dur)
+        ps.append(a + blend[:, None] * (b - a))
+        t0 += dur
+        if hold_s > 0:
+            ts.append(np.array([t0 + hold_s]))
+            ps.append(b[None])
+            t0 += hold_s
+    t = np.concatenate(ts)
+    pos = np.concatenate(ps)
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    zeros = np.zeros(int(keep.sum()))
+    return TipPath(name, t[keep], pos[keep], zeros, zeros.copy(), description)
+
+
+def random_waypoints(robot: Any, seed: int = 0, n_waypoints: int = 6,
+                     max_speed_mm_s: float = 3.0, margin_mm: float = 1.0,
+                     workspace: Any = None, max_rho_mm: float | None = None) -> TipPath:
+    """A seeded path of minimum-jerk segments between ``n_waypoints`` points drawn uniformly
+    inside ``robot``'s reachable upright workspace (at least ``margin_mm`` inside it, within
+    ``max_rho_mm`` of the axis when given; :mod:`fuzzydsl.experiments.workspace`), peak speed
+    ``max_speed_mm_s``. Segments are
+    straight lines; the workspace is not convex, so each segment is checked and a point
+    whose segment would leave it is drawn again."""
+    from fuzzydsl.experiments.workspace import upright_workspace
+
+    ws = workspace if workspace is not None else upright_workspace(robot)
+    rng = np.random.default_rng(seed)
+    pts = [ws.sample_inside(rng, 1, margin_mm, max_rho_mm)[0]]
+    tries = 0
+    while len(pts) < n_waypoints:
+        cand = ws.sample_inside(rng, 1, margin_mm, max_rho_mm)[0]
+        seg = pts[-1] + np.linspace(0.0, 1.0, 50)[:, None] * (cand - pts[-1])
+        tries += 1
+        if ws.shortfall(seg).max() > 0.0 and tries < 1000:
+            continue
+        pts.append(cand)
+    wp = np.array(pts)
+    where = "" if max_rho_mm is None else f" within {max_rho_mm:g} mm of the axis"
+    desc = (f"{n_waypoints} random waypoints in the upright workspace{where} (seed {seed}), "
+            f"minimum-jerk segments, up to {max_speed_mm_s:g} mm/s; z {wp[:, 2].min():.1f}-"
+            f"{wp[:, 2].max():.1f} mm")
+    return min_jerk(wp, max_speed_mm_s, name=f"random-{seed}", description=desc)
+
+
 def load_csv(filename: str | FsPath) -> TipPath:
     """Read a ``t,x,y,z,pitch,yaw`` CSV path; any problem is an FzError naming the place."""
     name = str(filename)
@@ -154,6 +268,10 @@ def get_path(spec: str) -> TipPath:
         return circle()
     if spec in ("dual-loop", "dual_loop", "figure-eight"):
         return dual_loop()
+    if spec == "helix":
+        return helix()
+    if spec == "steps":
+        return steps()
     if spec.lower().endswith(".csv") or FsPath(spec).exists():
         return load_csv(spec)
     raise FzError(f"unknown path '{spec}'", Span("--path"),
