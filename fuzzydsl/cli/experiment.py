@@ -26,6 +26,7 @@ from fuzzydsl.errors import FzError, Span
 EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
+    "path-suite": "fuzzydsl.experiments.path_suite",
     "table-v": "fuzzydsl.experiments.table_v",
 }
 
