@@ -26,6 +26,8 @@ from fuzzydsl.errors import FzError, Span
 EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
+    "shape-selection": "fuzzydsl.experiments.shape_selection",
+    "configurations": "fuzzydsl.experiments.configurations",
     "path-suite": "fuzzydsl.experiments.path_suite",
     "table-v": "fuzzydsl.experiments.table_v",
 }
