@@ -5,7 +5,7 @@ Runs the FLC and the PCC baseline on the plant the robot YAML (and ``--set``) de
 * ``circle`` and ``dual-loop`` (the paper's Fig. 11 paths, constant height),
 * ``helix`` (z moving: 10 mm radius, 4 mm down in two turns),
 * ``steps`` (point-to-point 5 mm steps along X, Y and Z: settling time to < 0.3 mm,
-  steady-state error, overshoot along the step),
+  steady-state error, overshoot along the step: JSON ``step_response``),
 * ``random-S`` for ``--random N`` seeds: minimum-jerk paths between waypoints drawn inside the
   reachable upright workspace (:mod:`fuzzydsl.experiments.workspace`; within ``--max-rho`` of
   the axis, default 25 mm) at up to ``--max-speed`` (default 3 mm/s),
@@ -126,7 +126,7 @@ def run_suite(robot: RobotConfig, overrides: list[str], seed: int = 0, n_random:
             res = run_path_following(robot, path, name, seed, None, backend, ctrl=ctrl)
             data = result_json(res, robot, overrides, seed, backend)
             if path.name == "steps":
-                data["steps"] = step_metrics(res, step_times(path))
+                data["step_response"] = step_metrics(res, step_times(path))
             entry["controllers"][name] = data
             per.append(res)
         entries.append(entry)
@@ -155,7 +155,7 @@ def format_table(data: dict[str, Any]) -> str:
         lines.append(row)
     for e in data["paths"]:
         for c in ctrls:
-            for s in e["controllers"][c].get("steps", []):
+            for s in e["controllers"][c].get("step_response", []):
                 st = s["settling_time_s"]
                 lines.append(f"  step {c.upper()} t={s['t_s']:5.1f} s {s['size_mm']:.1f} mm: "
                              f"settled (<{SETTLED_MM:g} mm) "

@@ -49,14 +49,15 @@ class Workspace:
 
     def shortfall(self, position_mm: np.ndarray) -> np.ndarray:
         """How far (mm) each point ``(..., 3)`` is outside the workspace (0 inside): below
-        the lowest / above the highest height at its ``rho``, or beyond ``rho_max``."""
+        the lowest / above the highest height at its ``rho``; beyond ``rho_max``, the
+        distance to the nearest point of the boundary at ``rho_max``."""
         p = np.asarray(position_mm, dtype=float)
         rho = np.hypot(p[..., 0], p[..., 1])
         lo, hi = self.bounds(np.minimum(rho, self.rho_max_mm))
         below = np.maximum(lo - p[..., 2], 0.0)
         above = np.maximum(p[..., 2] - hi, 0.0)
         beyond = np.maximum(rho - self.rho_max_mm, 0.0)
-        return np.maximum(np.maximum(below, above), beyond)
+        return np.hypot(np.maximum(below, above), beyond)
 
     def sample_inside(self, rng: np.random.Generator, n: int, margin_mm: float = 1.0,
                       max_rho_mm: float | None = None) -> np.ndarray:
@@ -104,6 +105,13 @@ def upright_workspace(robot: RobotConfig, n_theta: int = 41, n_phi: int = 96) ->
     zmax = np.full(k, -np.inf)
     np.minimum.at(zmin, idx, tips[:, 2])
     np.maximum.at(zmax, idx, tips[:, 2])
+    # a bin's extreme may fall between the grid's samples (near the axis only a few shapes
+    # land in each bin): take it over the bin and its neighbours (+-RHO_BIN_MM; the bounds
+    # change by < 0.3 mm per mm of rho)
+    pad_lo = np.concatenate([[np.inf], zmin, [np.inf]])
+    pad_hi = np.concatenate([[-np.inf], zmax, [-np.inf]])
+    zmin = np.minimum(np.minimum(pad_lo[:-2], pad_lo[1:-1]), pad_lo[2:])
+    zmax = np.maximum(np.maximum(pad_hi[:-2], pad_hi[1:-1]), pad_hi[2:])
     zmin[~np.isfinite(zmin)] = np.nan
     zmax[~np.isfinite(zmax)] = np.nan
     centres = (np.arange(k) + 0.5) * RHO_BIN_MM
