@@ -49,19 +49,19 @@ controller:
     # misprint for k5 (Eq. 8 has k1..k8): base X/Y 0.01, base Z 0.003, middle X/Y 0.003,
     # middle Z 0.01. Deviation (issue 11, documented beside Table III in rules/cr3/flc.fz):
     # with the paper's gains the Z loop is ~10x slower than X/Y (a mm of middle-section cable
-    # moves the tip ~2 mm in Z but ~20 mm in X/Y), so every path that moves in Z lags by
-    # 0.5-1 mm. Z gains doubled on the middle (k6 = k8 = 0.02) and tripled on the base
-    # (k2 = k4 = 0.01, so the base takes a share of the Z motion and the middle does not
-    # saturate first), base X/Y raised by half (k1 = k3 = 0.015) to keep the X/Y loop ahead
-    # of the Z loop's cross-talk. Middle X/Y as printed.
-    k1: 0.015
-    k2: 0.01
-    k3: 0.015
-    k4: 0.01
+    # moves the tip ~2 mm in Z but ~20 mm in X/Y): a 5 mm Z step takes ~4 s to settle and
+    # z-moving paths lag. Middle Z raised to k6 = k8 = 0.0175 (a 5 mm Z step settles in
+    # ~2.6 s), base X/Y to k1 = k3 = 0.0125 so X/Y stays ahead of the Z block's cross-talk.
+    # Base Z stays small (0.003) as in the paper: raising it speeds Z further but every Z
+    # step then swings the tip sideways by up to 5 mm (the base's bend moves X/Y most).
+    k1: 0.0125
+    k2: 0.003
+    k3: 0.0125
+    k4: 0.003
     k5: 0.003
-    k6: 0.02
+    k6: 0.0175
     k7: 0.003
-    k8: 0.02
+    k8: 0.0175
   # paper: "a tiny value" with delta5 < 0 and delta6 < 0 (category I of Table I). 0.02 mm of
   # cable is 0.23 deg of middle-section bending at r = 5 mm: well below the sensor noise.
   delta5_mm: -0.02

@@ -70,9 +70,10 @@ class FlcSettings:
     the low part of the workspace out of reach; the cap is instead the physical limit divided
     by the estimated ratio of actual to commanded bending (``efficiency``, below).
     ``efficiency_gain``: per period, the fraction of the error of that ratio the estimator
-    corrects (a first-order filter of ~``period / gain`` = 0.5 s at 100 Hz: it averages out
-    the sensor noise). ``efficiency_range``: the estimate is kept in this interval (no
-    estimate outside it is plausible for a cable-driven section; 1 = rigid cables).
+    corrects (a first-order filter of ~``period / gain`` = 2 s at 100 Hz: it averages out
+    the sensor noise and the backlash lag of a moving robot). ``efficiency_range``: the
+    estimate is kept in this interval (elastic cables never bend a section more than the
+    cable-length model says: 1 = rigid cables).
     ``efficiency_scale_mm``: how far (mm) the tip must move per unit of the ratio before the
     estimator trusts the measurement (near the straight pose the tip barely depends on it).
     ``motor_resolution_mm``: the motor commands are whole multiples of this (a drive counts
@@ -85,8 +86,9 @@ class FlcSettings:
     orientation_gain: float = 0.01
     bend_margin: float = 1.0
     motor_resolution_mm: float = 1e-6
-    efficiency_gain: float = 0.02
-    efficiency_range: tuple[float, float] = (0.5, 1.2)
+    efficiency_gain: float = 0.005
+    efficiency_range: tuple[float, float] = (0.5, 1.0)
+
     efficiency_scale_mm: float = 5.0
 
 
@@ -231,8 +233,12 @@ class FuzzyController:
         jac = (tips[:, 1] - tips[:, 0]) / h                                  # (B, 3)
         res = np.asarray(fb.tip_position_mm, dtype=float).reshape(-1, 3) - tips[:, 0]
         step = (jac * res).sum(-1) / ((jac * jac).sum(-1) + s.efficiency_scale_mm ** 2)
+        # backlash makes a retreating section bend *more* than the scaled command (its cables
+        # lag on the other side of the play): rises of the estimate are such transients
+        # more often than not, so it rises ten times slower than it falls
+        gain = np.where(step > 0, 0.1 * s.efficiency_gain, s.efficiency_gain)
         lo, hi = s.efficiency_range
-        return np.clip(eta + s.efficiency_gain * step, lo, hi)
+        return np.clip(eta + gain * step, lo, hi)
 
     def limit(self, v: np.ndarray, efficiency: np.ndarray | None = None) -> np.ndarray:
         """Keep each section's own *actual* bend within its limit: the commanded bend within
@@ -268,4 +274,3 @@ class FuzzyController:
         eta = self.estimate_efficiency(state, fb)
         v = self.limit(state.ideal_mm + self.increments(out), eta)
         return FlcState(v, eta), self.motor(v)
-

@@ -78,14 +78,15 @@ def step_metrics(res: RunResult, jumps: np.ndarray) -> list[dict[str, Any]]:
 
 
 def build_paths(robot: RobotConfig, n_random: int, seed: int, max_rho: float | None,
-                max_speed: float, csv: list[str], say: Any) -> list[tuple[TipPath, Any]]:
+                max_speed: float, csv: list[str], say: Any,
+                builtin: tuple[str, ...] = SUITE) -> list[tuple[TipPath, Any]]:
     """The suite's paths, each with its workspace check (None for the built-in ones)."""
     from fuzzydsl.experiments import paths as P
     from fuzzydsl.experiments.workspace import check_path, format_check, upright_workspace
 
     ws = upright_workspace(robot)
     out: list[tuple[TipPath, Any]] = []
-    for name in SUITE:
+    for name in builtin:
         p = P.get_path(name)
         out.append((p, check_path(ws, p.position_mm, p.t_s, p.pitch_deg, p.yaw_deg)))
     for k in range(n_random):
@@ -97,8 +98,7 @@ def build_paths(robot: RobotConfig, n_random: int, seed: int, max_rho: float | N
         rep = check_path(ws, p.position_mm, p.t_s, p.pitch_deg, p.yaw_deg)
         out.append((p, rep))
     for p, rep in out:
-        if rep["outside"] or p.name not in SUITE:
-            say(format_check(p.name, rep))
+        say(format_check(p.name, rep))
     return out
 
 
@@ -106,6 +106,7 @@ def run_suite(robot: RobotConfig, overrides: list[str], seed: int = 0, n_random:
               max_rho: float | None = 25.0, max_speed: float = 3.0, csv: list[str] = (),
               controllers: tuple[str, ...] = ("flc", "pcc"), backend: str = "numpy",
               rules: str = str(DEFAULT_RULES), say: Any = None,
+              builtin: tuple[str, ...] = SUITE,
               ) -> tuple[dict[str, Any], list[list[RunResult]]]:
     """Every path with every controller; returns the JSON data and the runs (per path)."""
     from fuzzydsl.control.flc import FuzzyController, load_evaluator
@@ -115,7 +116,8 @@ def run_suite(robot: RobotConfig, overrides: list[str], seed: int = 0, n_random:
     evaluator = load_evaluator(rules, backend)
     entries: list[dict[str, Any]] = []
     runs: list[list[RunResult]] = []
-    for path, check in build_paths(robot, n_random, seed, max_rho, max_speed, list(csv), say):
+    for path, check in build_paths(robot, n_random, seed, max_rho, max_speed, list(csv), say,
+                                   builtin):
         entry: dict[str, Any] = {"path": path.name, "description": path.description,
                                  "duration_s": path.duration_s, "workspace": check,
                                  "controllers": {}}
@@ -206,6 +208,8 @@ def figure(data: dict[str, Any], runs: list[list[RunResult]], out: str) -> None:
 
 def add_arguments(parser: Any) -> None:
     """Options of ``fuzzydsl experiment path-suite``."""
+    parser.add_argument("--paths", default=",".join(SUITE), metavar="LIST",
+                        help="built-in paths to run (default %(default)s; '' for none)")
     parser.add_argument("--random", type=int, default=2, metavar="N",
                         help="random in-workspace waypoint paths, seeds SEED..SEED+N-1 "
                              "(default 2)")
@@ -240,11 +244,19 @@ def run(args: Any) -> int:
     if bad or not ctrls:
         raise FzError(f"unknown controller(s) {', '.join(bad) or '(none)'}",
                       Span("--controllers"), hint=f"use {','.join(CONTROLLERS)}")
+    builtin = tuple(p.strip() for p in args.paths.split(",") if p.strip())
+    unknown = [p for p in builtin if p not in SUITE]
+    if unknown:
+        raise FzError(f"unknown suite path(s) {', '.join(unknown)}", Span("--paths"),
+                      hint=f"use some of {','.join(SUITE)}")
+    if not builtin and not args.random and not args.csv:
+        raise FzError("nothing to run", Span("--paths"),
+                      hint="give suite paths, --random N or --path FILE.csv")
     robot = robot_from_args(args)
     data, runs = run_suite(
         robot, list(args.overrides), args.seed, args.random, args.max_rho or None,
         args.max_speed, args.csv, ctrls, args.backend, args.rules,
-        say=lambda m: print(m, file=sys.stderr, flush=True))
+        say=lambda m: print(m, file=sys.stderr, flush=True), builtin=builtin)
     print(format_table(data))
     write_json(args.json, data)
     if args.plot:

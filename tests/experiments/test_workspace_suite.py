@@ -128,6 +128,7 @@ def lissajous() -> P.TipPath:
     return P.TipPath("lissajous", t, pos, z, z.copy())
 
 
+@pytest.mark.slow
 def test_flc_follows_z_moving_paths_better_than_pcc(ws) -> None:
     """The helix of the issue (4 mm down) and a z-wobbling Lissajous not used for tuning."""
     for path in (P.helix(), lissajous()):
@@ -168,29 +169,34 @@ def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     rows = ["t,x,y,z,pitch,yaw"] + [f"{s:.1f},10,0,{160 - s:.2f},0,0" for s in np.arange(6.0)]
     csv.write_text("\n".join(rows) + "\n")
     out, png = tmp_path / "s.json", tmp_path / "s.png"
-    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), "--random", "0",
-                 "--path", str(csv), "--controllers", "flc", "--json", str(out),
-                 "--plot", str(png), "--set", "sensor.noise=false"])
+    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), "--random", "1",
+                 "--max-rho", "15", "--paths", "steps", "--path", str(csv),
+                 "--controllers", "flc,pcc", "--json", str(out), "--plot", str(png)])
     assert code == 0
     captured = capsys.readouterr()
     # the CSV goes below the workspace (z 155 at rho 10): reported before the table
     assert "OUTSIDE the reachable upright workspace" in captured.err
     data = json.loads(out.read_text())
     names = [e["path"] for e in data["paths"]]
-    assert names == ["circle", "dual-loop", "helix", "steps", "low"]
+    assert names == ["steps", "random-0", "low"]
     low = data["paths"][-1]["workspace"]
     assert low["outside"] >= 2 and low["max_shortfall_mm"] > 1.5
-    for e in data["paths"]:
-        assert e["controllers"]["flc"]["rmse_mm"] is not None
-    assert len(data["paths"][3]["controllers"]["flc"]["step_response"]) == 5
-    assert "circle" in captured.out and png.stat().st_size > 20_000
+    assert data["paths"][1]["workspace"]["outside"] == 0
+    assert len(data["paths"][0]["controllers"]["flc"]["step_response"]) == 5
+    rand = data["paths"][1]["controllers"]
+    assert rand["flc"]["rmse_mm"] <= 0.2 and rand["flc"]["rmse_mm"] < rand["pcc"]["rmse_mm"]
+    assert captured.err.index("OUTSIDE") < captured.err.index("running")
+    assert "random-0" in captured.out and png.stat().st_size > 20_000
 
 
-def test_path_suite_bad_options(capsys: pytest.CaptureFixture) -> None:
-    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE),
-                 "--controllers", "flc,lqr"])
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--controllers", "flc,lqr"], "lqr"), (["--paths", "square"], "square"),
+    (["--paths", "", "--random", "0"], "nothing to run"), (["--max-speed", "0"], "max-speed")])
+def test_path_suite_bad_options(argv: list[str], message: str,
+                                capsys: pytest.CaptureFixture) -> None:
+    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), *argv])
     err = capsys.readouterr().err
-    assert code == 1 and "lqr" in err and "Traceback" not in err
+    assert code == 1 and message in err and "Traceback" not in err
 
 
 def test_configurations_command(tmp_path: Path) -> None:
@@ -248,3 +254,11 @@ def test_shape_selection_scene_file_errors(tmp_path: Path, capsys: pytest.Captur
                  str(bad)])
     err = capsys.readouterr().err
     assert code == 1 and "bad obstacle" in err and "Traceback" not in err
+
+
+def test_flc_follows_the_descending_helix_better_than_pcc() -> None:
+    """The issue's helix (FLC 0.300 / PCC 0.289 mm before): z 4 mm down in two turns."""
+    path = P.helix()
+    flc = run_path_following(ROBOT, path, "flc").metrics["rmse_mm"]
+    pcc = run_path_following(ROBOT, path, "pcc").metrics["rmse_mm"]
+    assert flc <= 0.2 and flc < pcc, (flc, pcc)
