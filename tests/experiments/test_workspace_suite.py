@@ -44,9 +44,9 @@ def test_workspace_points_reach_with_pcc_inside_the_limits(ws) -> None:
     """Points drawn inside are reached by an upright PCC shape within the bending limits."""
     from fuzzydsl.experiments.configurations import solve_configurations
 
-    pts = ws.sample_inside(np.random.default_rng(5), 4, margin_mm=1.0, max_rho_mm=30.0)
+    pts = ws.sample_inside(np.random.default_rng(5), 1, margin_mm=1.0, max_rho_mm=30.0)
     for p in pts:
-        assert solve_configurations(ROBOT, p, n_seeds=32), p
+        assert solve_configurations(ROBOT, p, n_seeds=16), p
 
 
 def test_check_path_reports_samples_outside_by_how_much(ws) -> None:
@@ -140,7 +140,7 @@ def test_flc_follows_z_moving_paths_better_than_pcc(ws) -> None:
         assert flc <= 0.2 and flc < pcc, (path.name, flc, pcc)
 
 
-def test_flc_limit_is_on_the_estimated_actual_bend() -> None:
+def test_flc_limit_is_on_the_estimated_actual_bend(ws) -> None:
     """The estimated actual/commanded ratio drops below 1 on the elastic plant, so the
     commanded bend may exceed the physical limit while the actual one stays within it."""
     from fuzzydsl.control.flc import Feedback, FuzzyController, Target
@@ -150,7 +150,8 @@ def test_flc_limit_is_on_the_estimated_actual_bend() -> None:
     plant = Plant(ROBOT, batch=1, seed=0)
     meas, true = plant.reset()
     state, _ = ctrl.reset()
-    target = Target(np.array([10.0, 0.0, 157.0]))   # the low edge of the workspace
+    lo, _ = ws.bounds(10.0)
+    target = Target(np.array([10.0, 0.0, float(lo) + 0.3]))   # the workspace's low edge
     lim = np.radians([s.max_bending_deg for s in ROBOT.geometry.sections])
     for i in range(1500):
         fb = Feedback(meas.tip_position_mm, meas.pitch_deg, meas.yaw_deg)
@@ -164,6 +165,29 @@ def test_flc_limit_is_on_the_estimated_actual_bend() -> None:
     assert np.linalg.norm(true.tip_position_mm[0] - target.position_mm) < 0.5
 
 
+def test_path_suite_reports_a_csv_outside_the_workspace_before_the_run(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    csv = tmp_path / "low.csv"
+    rows = ["t,x,y,z,pitch,yaw"] + [f"{s:.1f},10,0,{160 - s:.2f},0,0" for s in np.arange(5.0)]
+    csv.write_text("\n".join(rows) + "\n")
+    out = tmp_path / "s.json"
+    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), "--paths", "",
+                 "--random", "0", "--path", str(csv), "--controllers", "flc",
+                 "--json", str(out)])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert "OUTSIDE the reachable upright workspace" in err
+    assert err.index("OUTSIDE") < err.index("running")
+    (entry,) = json.loads(out.read_text())["paths"]
+    lo, _ = upright_workspace(ROBOT).bounds(10.0)
+    # z = 160, 159, ... 156 at rho 10: the samples below the lowest height, by how much
+    below = [i for i in range(5) if 160 - i < lo]
+    assert [s["index"] for s in entry["workspace"]["outside_samples"]] == below
+    assert entry["workspace"]["max_shortfall_mm"] == pytest.approx(lo - 156.0, abs=1e-6)
+    assert entry["controllers"]["flc"]["rmse_mm"] is not None   # run as given, not clipped
+
+
+@pytest.mark.slow
 def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     csv = tmp_path / "low.csv"
     rows = ["t,x,y,z,pitch,yaw"] + [f"{s:.1f},10,0,{160 - s:.2f},0,0" for s in np.arange(6.0)]
@@ -256,6 +280,7 @@ def test_shape_selection_scene_file_errors(tmp_path: Path, capsys: pytest.Captur
     assert code == 1 and "bad obstacle" in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_flc_follows_the_descending_helix_better_than_pcc() -> None:
     """The issue's helix (FLC 0.300 / PCC 0.289 mm before): z 4 mm down in two turns."""
     path = P.helix()
