@@ -30,7 +30,9 @@ def test_cr3_holds_the_papers_values() -> None:
     assert geo.outer_diameter_mm == 12.7
     assert len(geo.sections) == 3
     g = robot.controller.gains
-    assert (g.k1, g.k3, g.k6, g.k8) == (0.01, 0.01, 0.01, 0.01)
+    # paper: k1 = k3 = k6 = k8 = 0.01; raised for Z tracking (issue 11, documented in
+    # robots/cr3.yaml and rules/cr3/flc.fz): base X/Y 0.0125, middle Z 0.0175
+    assert (g.k1, g.k3, g.k6, g.k8) == (0.0125, 0.0125, 0.0175, 0.0175)
     assert (g.k2, g.k4, g.k5, g.k7) == (0.003, 0.003, 0.003, 0.003)
     assert robot.controller.delta5_mm < 0 and robot.controller.delta6_mm < 0
     assert robot.sensor.position_noise_mm == 0.15
