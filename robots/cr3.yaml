@@ -62,6 +62,9 @@ controller:
   delta6_mm: -0.02
 
 plant:
+  # pcc: the constant-curvature plant (fast tier, sim/plant.py); cosserat: the Cosserat-rod
+  # plant (sim/cosserat_plant.py) with the rod below.
+  model: pcc
   effects:
     elasticity: true
     friction: true
@@ -94,6 +97,34 @@ plant:
     # No load by default; experiments schedule it, e.g.
     # --set 'plant.tip_load.events=[{mass_kg: 0.1, t_on_s: 20, t_off_s: 30}]'
     events: []
+
+# The Cosserat-rod plant's rod (plant.model: cosserat). The paper gives none of these; the
+# values keep the bending stiffness of the PCC plant above (EI ~ 2.7e3 N mm^2 per section).
+rod:
+  backbone:
+    # Not given. The vertebrae of [22] bend about an elastic core; modelled as a NiTi rod
+    # (E = 54 GPa, G = E / 2.6, 6450 kg/m^3, the values TDCR-Modeling uses for NiTi) of
+    # 0.5 mm radius: EI = 2.65e3 N mm^2, stiff in extension and shear like a vertebra chain.
+    youngs_modulus_gpa: 54.0
+    shear_modulus_gpa: 20.77
+    outer_radius_mm: 0.5
+    density_kg_per_m3: 6450.0
+    # paper: the 4 mm silicone rod (payload simulator) in the working channel. Silicone of
+    # E ~ 3 MPa: EI = 3 MPa * pi 2^4 / 4 mm^4 = 38 N mm^2, GJ = 2 * (E / 3) * J: 25 N mm^2;
+    # 1100 kg/m^3 * pi * (2 mm)^2 = 0.0138 kg/m.
+    extra_bending_stiffness_nmm2: 38.0
+    extra_torsion_stiffness_nmm2: 25.0
+    extra_mass_kg_per_m: 0.0138
+  # paper: 12.7 mm outer diameter.
+  disk_radius_mm: 6.35
+  # Not given. Five disks per section (11 mm apart) stand for the vertebrae; 1 g each
+  # (an aluminium vertebra of 12.7 mm x ~3 mm with holes weighs ~0.6 g; two per disk).
+  # Two RK4 steps per disk: 30 steps, tip error ~1e-3 mm against a converged integration.
+  steps_per_disk: 2
+  sections:
+    - {name: base, disks: 5, disk_mass_kg: 0.001}
+    - {name: middle, disks: 5, disk_mass_kg: 0.001}
+    - {name: tip, disks: 5, disk_mass_kg: 0.001}
 
 sensor:
   noise: true

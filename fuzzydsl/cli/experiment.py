@@ -27,6 +27,7 @@ EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
     "table-v": "fuzzydsl.experiments.table_v",
+    "statics": "fuzzydsl.experiments.statics",
 }
 
 DEFAULT_ROBOT = "robots/cr3.yaml"

@@ -18,9 +18,12 @@ from typing import Any
 import yaml
 
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.robot.rod_config import RodConfig
 from fuzzydsl.robot.schema import Path, build, dotted, load_yaml_with_spans
 
 N_SECTIONS = 3
+#: ``plant.model`` values.
+PLANT_MODELS = ("pcc", "cosserat")
 
 
 def _pos(doc: str = "") -> dict[str, Any]:
@@ -142,11 +145,18 @@ class PlantConfig:
     gravity_m_per_s2: float = field(metadata=_NONNEG)
     gravity_direction: tuple[float, float, float]
     tip_load: TipLoadConfig
+    #: ``pcc``: the fast constant-curvature plant (``sim/plant.py``); ``cosserat``: the
+    #: Cosserat-rod plant (``sim/cosserat_plant.py``), which needs the robot's ``rod:`` section.
+    model: str = "pcc"
 
     def _checks(self) -> list[tuple[str, str]]:
+        out = []
         if math.hypot(*self.gravity_direction) == 0.0:
-            return [("gravity_direction", "must not be the zero vector")]
-        return []
+            out.append(("gravity_direction", "must not be the zero vector"))
+        if self.model not in PLANT_MODELS:
+            out.append(("model", f"must be one of {', '.join(PLANT_MODELS)}, got "
+                                 f"'{self.model}'"))
+        return out
 
 
 @dataclass(frozen=True)
@@ -168,7 +178,33 @@ class RobotConfig:
     plant: PlantConfig
     sensor: SensorConfig
     description: str = ""
+    #: Backbone material, disks and masses for the Cosserat-rod plant (``rod_config.py``).
+    rod: RodConfig | None = None
     source: str = field(default="<string>", compare=False, metadata={"internal": True})
+
+    def _checks(self) -> list[tuple[str, str]]:
+        out: list[tuple[str, str]] = []
+        if self.rod is None:
+            if self.plant.model == "cosserat":
+                out.append(("plant", "'plant.model: cosserat' needs a 'rod' section "
+                                     "(backbone material, disks, masses)"))
+            return out
+        secs = self.rod.sections
+        if len(secs) != len(self.geometry.sections):
+            out.append(("rod", f"'rod.sections' must have {len(self.geometry.sections)} "
+                               f"items (one per geometry section), got {len(secs)}"))
+            return out
+        for i, (rs, gs) in enumerate(zip(secs, self.geometry.sections, strict=True)):
+            if rs.length_mm not in (0.0, gs.length_mm):
+                out.append((f"rod.sections.{i}", f"length_mm {rs.length_mm:g} differs from "
+                            f"geometry.sections.{i}.length_mm = {gs.length_mm:g} (leave it out)"))
+        if self.rod.tendons:
+            out.append(("rod", "'rod.tendons' is for rod-only files: a full robot's tendons "
+                               "are its cables (geometry holes)"))
+        if self.geometry.cable_hole_radius_mm >= self.rod.disk_radius_mm:
+            out.append(("rod", f"'rod.disk_radius_mm' ({self.rod.disk_radius_mm:g}) must be "
+                               "larger than geometry.cable_hole_radius_mm"))
+        return out
 
 
 def _parse_override(text: str) -> tuple[Path, Any, Span]:

@@ -170,7 +170,11 @@ class _Builder:
         if origin is tuple:
             return self.convert_tuple(tp, value, path, meta)
         if origin in (typing.Union, types.UnionType):
-            raise TypeError(f"unsupported schema type {tp}")
+            # only ``X | None`` (an optional section): null or an X
+            args = [a for a in typing.get_args(tp) if a is not type(None)]
+            if len(args) != 1:
+                raise TypeError(f"unsupported schema type {tp}")
+            return None if value is None else self.convert(args[0], value, path, meta)
         if tp is float:
             ok = isinstance(value, int | float) and not isinstance(value, bool)
             value = float(value) if ok else value

@@ -1,0 +1,333 @@
+r"""Cosserat-rod statics of a tendon-driven continuum robot: the numeric rod and its solver.
+
+:func:`rod_model` turns a robot file's ``rod:`` section into arrays (integration grid, stiffness,
+tendon offsets, masses); :class:`RodSolver` finds the static shape under given tendon tensions
+(:meth:`RodSolver.solve_tensions`) or given cable displacements with elastic cables
+(:meth:`RodSolver.solve_displacements`, the actuation chain of the plant), warm-started from its
+previous solution. The equations and the shooting method are in
+:mod:`fuzzydsl.sim.cosserat_kernel`.
+
+Conventions: base at the origin, backbone along +z when straight, tendon angles from +X about +Z,
+mm / N / N mm / kg; gravity in m/s^2 (then a mass in kg weighs ``m g`` N).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fuzzydsl.robot.rod_config import RodConfig, RodRobotConfig
+from fuzzydsl.sim import cosserat_kernel as ker
+
+Array = NDArray[np.float64]
+
+#: Shooting stops when every moment residual is below this times ``EI_max / L`` (a rotation
+#: error of ~1e-9 rad) and every cable-stretch residual below :data:`STRETCH_TOL_MM`.
+MOMENT_TOL = 1e-9
+STRETCH_TOL_MM = 1e-8
+MAX_ITER = 40
+#: A failed solve is retried by walking from the last solved loads in up to 2**depth steps.
+CONTINUATION_DEPTH = 5
+
+
+@dataclass(frozen=True)
+class RodModel:
+    """One rod on its integration grid of ``S`` RK4 steps (``S + 1`` nodes) and ``nt`` tendons."""
+
+    h: Array                    # (S,) step lengths, mm
+    kse: Array                  # (S, 3) shear, shear, axial stiffness G A, G A, E A (N)
+    kbt: Array                  # (S, 3) bending, bending, torsion E I, E I, G J (N mm^2)
+    mass_per_length: Array      # (S,) kg/mm
+    node_mass: Array            # (S + 1,) disk masses at the nodes, kg
+    act: Array                  # (S, nt) 1 where the tendon runs through the step
+    r: Array                    # (nt, 3) tendon offsets in the body frame, mm
+    node_s: Array               # (S + 1,) arc length of each node, mm
+    disk_nodes: NDArray[np.intp]    # node index of every disk (the base node 0 first)
+    section_end_nodes: NDArray[np.intp]  # (n_sections,)
+    tendon_end_section: NDArray[np.intp]  # (nt,)
+    section_lengths: Array      # (n_sections,)
+    tendon_names: tuple[str, ...]
+
+    @property
+    def n_tendons(self) -> int:
+        """Number of tendons."""
+        return self.r.shape[0]
+
+    @property
+    def length(self) -> float:
+        """Undeformed length of the whole rod, mm."""
+        return float(self.section_lengths.sum())
+
+    @property
+    def tendon_lengths0(self) -> Array:
+        """Path length of each tendon in the straight, unloaded rod (= its anchor's arc
+        length), mm."""
+        return self.node_s[self.section_end_nodes[self.tendon_end_section]]
+
+
+def _rod_section_lengths(rod: RodConfig, robot: Any) -> list[float]:
+    lengths = []
+    for i, s in enumerate(rod.sections):
+        if s.length_mm > 0.0:
+            lengths.append(s.length_mm)
+        elif robot is not None and hasattr(robot, "geometry"):
+            lengths.append(robot.geometry.sections[i].length_mm)
+        else:
+            raise ValueError(f"rod.sections.{i}.length_mm is not set")
+    return lengths
+
+
+def rod_of(robot: Any) -> RodConfig:
+    """The ``rod:`` section of a full or rod-only robot config (``FzError`` if it has none)."""
+    from fuzzydsl.errors import FzError, Span
+
+    rod = getattr(robot, "rod", None)
+    if rod is None:
+        raise FzError(f"robot '{robot.name}' has no 'rod' section (backbone material, disks), "
+                      "which the Cosserat plant needs", Span(robot.source),
+                      hint="add one (see robots/cr3.yaml) or use --set plant.model=pcc")
+    return rod
+
+
+def tendon_layout(robot: Any, beta: ArrayLike | None = None) -> tuple[Array, Array, NDArray[
+        np.intp], tuple[str, ...]]:
+    """Tendon radius, angle (rad) and end section of a robot: its ``rod.tendons``, or for a
+    full robot without them the cables of its hole pattern (``beta`` overrides the angles,
+    e.g. the plant's misaligned holes)."""
+    rod = rod_of(robot)
+    if rod.tendons:
+        radius = np.array([t.radius_mm for t in rod.tendons], dtype=float)
+        angle = np.radians([t.angle_deg for t in rod.tendons])
+        end = np.array([t.end_section for t in rod.tendons], dtype=np.intp)
+        names = tuple(t.name for t in rod.tendons)
+    else:
+        from fuzzydsl.robot.kinematics import hole_angles
+
+        n_sec = len(robot.geometry.sections)
+        angle = np.asarray(hole_angles(robot), dtype=float)
+        radius = np.full(angle.shape, robot.geometry.cable_hole_radius_mm)
+        end = np.repeat(np.arange(n_sec), angle.size // n_sec).astype(np.intp)
+        names = tuple(f"l{j + 1}" for j in range(angle.size))
+    if beta is not None:
+        angle = np.asarray(beta, dtype=float)
+    return radius, angle, end, names
+
+
+def rod_model(robot: RodRobotConfig | Any, beta: ArrayLike | None = None) -> RodModel:
+    """The numeric rod of a robot config (rod-only or full with a ``rod:`` section)."""
+    rod = rod_of(robot)
+    lengths = _rod_section_lengths(rod, robot)
+    bb = rod.backbone
+    e = bb.youngs_modulus_gpa * 1e3          # GPa -> N/mm^2
+    g = bb.shear_modulus_gpa * 1e3
+    area, inertia = bb.area_mm2, bb.second_moment_mm4
+    kse_row = np.array([g * area, g * area, e * area])
+    kbt_row = np.array([e * inertia + bb.extra_bending_stiffness_nmm2,
+                        e * inertia + bb.extra_bending_stiffness_nmm2,
+                        2.0 * g * inertia + bb.extra_torsion_stiffness_nmm2])
+    mpl = bb.density_kg_per_m3 * area * 1e-9 + bb.extra_mass_kg_per_m * 1e-3  # kg/mm
+    radius, angle, end, names = tendon_layout(robot, beta)
+    r = np.stack([radius * np.cos(angle), radius * np.sin(angle), np.zeros_like(angle)],
+                 axis=1)
+    h, sec_of_step, node_mass = [], [], [0.0]
+    disk_nodes, sec_end = [0], []
+    for si, (sec, length) in enumerate(zip(rod.sections, lengths, strict=True)):
+        n = sec.disks * rod.steps_per_disk
+        for k in range(n):
+            h.append(length / n)
+            sec_of_step.append(si)
+            is_disk = (k + 1) % rod.steps_per_disk == 0
+            node_mass.append(sec.disk_mass_kg if is_disk else 0.0)
+            if is_disk:
+                disk_nodes.append(len(h))
+        sec_end.append(len(h))
+    h_arr = np.array(h)
+    sec_arr = np.array(sec_of_step)
+    act = (sec_arr[:, None] <= end[None, :]).astype(float)
+    s_nodes = np.concatenate([[0.0], np.cumsum(h_arr)])
+    n_steps = h_arr.size
+    return RodModel(h_arr, np.tile(kse_row, (n_steps, 1)), np.tile(kbt_row, (n_steps, 1)),
+                    np.full(n_steps, mpl), np.array(node_mass), act, r, s_nodes,
+                    np.array(disk_nodes, dtype=np.intp), np.array(sec_end, dtype=np.intp),
+                    end, np.array(lengths), names)
+
+
+@dataclass(frozen=True)
+class RodSolution:
+    """A static shape. Node arrays have ``S + 1`` rows, base first."""
+
+    converged: bool
+    status: str                 # "converged", "not converged", "integration failed"
+    positions: Array            # (S+1, 3) backbone points, mm
+    rotations: Array            # (S+1, 3, 3) backbone frames (columns: body axes in base frame)
+    moments: Array              # (S+1, 3) internal moment of rod + tendons, base frame, N mm
+    path_lengths: Array         # (S+1, nt) tendon path length from the base, mm
+    strains: Array              # (S+1, 6) v, u
+    tensions: Array             # (nt,) motor-side tendon tensions, N
+    evaluations: int            # rod integrations used
+    residual: float             # scaled boundary residual (<= 1 when converged)
+
+    @property
+    def tip_position(self) -> Array:
+        """Tip position, mm."""
+        return self.positions[-1]
+
+    @property
+    def tip_rotation(self) -> Array:
+        """Tip frame (3 x 3)."""
+        return self.rotations[-1]
+
+
+class RodSolver:
+    """Shooting solver for one rod, keeping the warm start (unknowns, Jacobian, strains)."""
+
+    def __init__(self, model: RodModel) -> None:
+        self.model = model
+        nt = model.n_tendons
+        self._rec = np.zeros((model.h.size + 1, 15 + nt + 6))
+        self._pretension_stretch: Array | None = None
+        self.reset()
+        ei = float(model.kbt[:, :2].max())
+        self._mscale = ei / model.length
+        self._tol_m = MOMENT_TOL * self._mscale
+
+    def reset(self) -> None:
+        """Forget the warm start."""
+        nt = self.model.n_tendons
+        self._x = {False: np.zeros(3), True: np.zeros(3 + nt)}
+        self._jac = {False: np.eye(3), True: np.eye(3 + nt)}
+        self._jac_ok = {False: False, True: False}
+        self._vu = {False: _straight_vu(), True: _straight_vu()}
+        self._last: dict[bool, tuple[Array, ...]] = {}
+
+    # ------------------------------------------------------------------ API
+    def solve_tensions(self, tensions: ArrayLike, tip_force: ArrayLike = (0, 0, 0),
+                       tip_moment: ArrayLike = (0, 0, 0), gravity: ArrayLike = (0, 0, 0),
+                       profile: ArrayLike | None = None) -> RodSolution:
+        """Shape under motor-side tendon ``tensions`` (N, ``(nt,)``), a tip force (N) and
+        moment (N mm) in the base frame, and ``gravity`` (m/s^2, base frame). ``profile``
+        ``(S, nt)`` scales each tendon's tension along the rod (capstan friction; 1 = none)."""
+        tau = np.asarray(tensions, dtype=float).reshape(-1)
+        if tau.size != self.model.n_tendons:
+            raise ValueError(f"{tau.size} tensions for {self.model.n_tendons} tendons")
+        zeros = np.zeros(self.model.n_tendons)
+        return self._solve(False, tau, tip_force, tip_moment, gravity, profile, zeros, zeros,
+                           zeros + 1.0)
+
+    def solve_displacements(self, displacement: ArrayLike, stiffness: ArrayLike,
+                            pretension: ArrayLike, tip_force: ArrayLike = (0, 0, 0),
+                            tip_moment: ArrayLike = (0, 0, 0), gravity: ArrayLike = (0, 0, 0),
+                            profile: ArrayLike | None = None) -> RodSolution:
+        """Shape when the cable ends at the motors are displaced by ``displacement`` (mm,
+        negative = pulled in) from the straight pretensioned robot: cable ``i`` carries
+        ``k_i [Δpath_i - y_i + T_pre,i / k_i]_+`` (tension only), ``Δpath`` the change of its
+        path length in the rod. Solved together with the rod (coupled shooting)."""
+        nt = self.model.n_tendons
+        y = np.broadcast_to(np.asarray(displacement, dtype=float), (nt,))
+        k = np.broadcast_to(np.asarray(stiffness, dtype=float), (nt,)).copy()
+        pre = np.broadcast_to(np.asarray(pretension, dtype=float), (nt,))
+        x = self._x[True]
+        self._pretension_stretch = pre / k
+        if not self._jac_ok[True]:
+            x[3:] = pre
+        return self._solve(True, np.zeros(nt), tip_force, tip_moment, gravity, profile,
+                           pre / k - y, self.model.tendon_lengths0, k)
+
+    # ------------------------------------------------------------------ core
+    def _solve(self, disp: bool, tau: Array, tip_force: ArrayLike, tip_moment: ArrayLike,
+               gravity: ArrayLike, profile: ArrayLike | None, stretch0: Array, ell0: Array,
+               k: Array) -> RodSolution:
+        m = self.model
+        nt = m.n_tendons
+        prof = (np.ones((m.h.size, nt)) if profile is None
+                else np.asarray(profile, dtype=float).reshape(m.h.size, nt)) * m.act
+        loads = (np.asarray(tau, dtype=float).copy(),
+                 np.asarray(tip_force, dtype=float).reshape(3),
+                 np.asarray(tip_moment, dtype=float).reshape(3),
+                 np.asarray(gravity, dtype=float).reshape(3), prof,
+                 np.asarray(stretch0, dtype=float).copy())
+        status, evals, res = self._attempt(disp, loads, ell0, k)
+        if status != 0:
+            # continuation: walk from the last solved loads to the new ones in smaller steps
+            prev = self._last.get(disp)
+            if prev is None:  # from the unloaded straight rod (cables at their pretension)
+                s0 = self._pretension_stretch if disp else loads[5]
+                prev = (np.zeros(nt), np.zeros(3), np.zeros(3), np.zeros(3), m.act.copy(),
+                        np.asarray(s0, dtype=float).copy())
+                self.reset()
+            for depth in range(1, CONTINUATION_DEPTH + 1):
+                parts = 2 ** depth
+                ok = True
+                for j in range(1, parts + 1):
+                    lam = j / parts
+                    mid = tuple(a + lam * (b - a) for a, b in zip(prev, loads, strict=True))
+                    status, e2, res = self._attempt(disp, mid, ell0, k)
+                    evals += e2
+                    if status != 0:
+                        ok = False
+                        break
+                if ok:
+                    break
+        rec = self._rec
+        dim = 15 + nt
+        x = self._x[disp]
+        tensions = np.maximum(x[3:], 0.0) if disp else loads[0].copy()
+        return RodSolution(
+            status == 0, ("converged", "not converged", "integration failed")[status],
+            rec[:, 0:3].copy(), rec[:, 3:12].reshape(-1, 3, 3).copy(), rec[:, 12:15].copy(),
+            rec[:, 15:dim].copy(), rec[:, dim:dim + 6].copy(), tensions, int(evals),
+            float(res))
+
+    def _attempt(self, disp: bool, loads: tuple[Array, ...], ell0: Array,
+                 k: Array) -> tuple[int, int, float]:
+        m = self.model
+        tau, ftip, ltip, gvec, prof, stretch0 = loads
+        w = m.mass_per_length[:, None] * gvec[None, :]
+        fpt = m.node_mass[:, None] * gvec[None, :]
+        nx = 3 + (m.n_tendons if disp else 0)
+        scale = np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx - 3)])
+        tol = np.concatenate([np.full(3, self._tol_m), np.full(nx - 3, STRETCH_TOL_MM)])
+        x, jac, vu = self._x[disp], self._jac[disp], self._vu[disp]
+        x_prev, jac_prev, vu_prev = x.copy(), jac.copy(), vu.copy()
+        status, evals, res = ker.solve_one(
+            x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, prof,
+            m.act, m.r, k, stretch0, np.asarray(ell0, dtype=float), scale, tol, MAX_ITER, vu,
+            self._rec)
+        if status == 0:
+            self._jac_ok[disp] = True
+            self._last[disp] = loads
+        else:  # keep the last good warm start
+            x[:], jac[:], vu[:] = x_prev, jac_prev, vu_prev
+        return status, evals, res
+
+
+def _straight_vu() -> Array:
+    vu = np.zeros(6)
+    vu[2] = 1.0
+    return vu
+
+
+def gravity_vector(magnitude: float, direction: ArrayLike) -> Array:
+    """Gravity acceleration vector, m/s^2."""
+    d = np.asarray(direction, dtype=float)
+    norm = float(np.linalg.norm(d))
+    return d / norm * magnitude if norm > 0 else np.zeros(3)
+
+
+def section_bend(rotations: Array, section_end_nodes: NDArray[np.intp]) -> Array:
+    """Equivalent PCC bend vector ``(n_sections, 2)`` of each section from its end frames:
+    ``θ (cos φ, sin φ)`` of the relative rotation's bending part."""
+    out = np.zeros((section_end_nodes.size, 2))
+    prev = np.eye(3)
+    for s, node in enumerate(section_end_nodes):
+        rel = prev.T @ rotations[node]
+        z = rel[:, 2]
+        theta = math.atan2(math.hypot(z[0], z[1]), z[2])
+        phi = math.atan2(z[1], z[0])
+        out[s] = theta * math.cos(phi), theta * math.sin(phi)
+        prev = rotations[node]
+    return out

@@ -1,0 +1,226 @@
+"""Cosserat-rod statics on robots/tdcr_demo.yaml (and cr3): physical facts and an independent
+reference (Rucker & Webster's derivative form, tests/sim/rucker_reference.py)."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import rucker_reference  # noqa: E402  (tests/sim is on sys.path: rootdir-relative import)
+
+from fuzzydsl.robot.rod_config import load_rod_robot
+from fuzzydsl.sim.cosserat import RodSolver, rod_model
+
+ROOT = Path(__file__).resolve().parents[2]
+DEMO = ROOT / "robots" / "tdcr_demo.yaml"
+CR3 = ROOT / "robots" / "cr3.yaml"
+
+
+@pytest.fixture(scope="module")
+def demo():
+    robot = load_rod_robot(DEMO)
+    return robot, rod_model(robot)
+
+
+def _ei(robot) -> float:
+    bb = robot.rod.backbone
+    return bb.youngs_modulus_gpa * 1e3 * bb.second_moment_mm4
+
+
+def test_zero_tension_is_straight(demo) -> None:
+    _, model = demo
+    sol = RodSolver(model).solve_tensions(np.zeros(6))
+    assert sol.converged
+    np.testing.assert_allclose(sol.positions[:, :2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(sol.tip_position, [0, 0, 400.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("tension", [1.0, 4.0, 8.0])
+def test_single_proximal_tendon_is_a_constant_curvature_arc(demo, tension: float) -> None:
+    robot, model = demo
+    sol = RodSolver(model).solve_tensions([tension, 0, 0, 0, 0, 0])
+    assert sol.converged
+    # the CC model: curvature tau r / EI towards the tendon (+Y), segment 2 straight
+    k = tension * 10.0 / _ei(robot)
+    s = model.node_s
+    th = np.minimum(s, 200.0) * k
+    y = (1 - np.cos(th)) / k + np.maximum(s - 200.0, 0) * np.sin(200 * k)
+    z = np.sin(th) / k + np.maximum(s - 200.0, 0) * np.cos(200 * k)
+    err = np.linalg.norm(sol.positions - np.stack([0 * s, y, z], axis=1), axis=1)
+    assert err.max() < 0.1
+    # and it really bends (the tolerance is far below the deflection)
+    assert sol.tip_position[1] > 10 * tension
+
+
+def test_equal_tensions_only_compress_axially(demo) -> None:
+    robot, model = demo
+    sol = RodSolver(model).solve_tensions([3, 3, 3, 2, 2, 2])
+    assert sol.converged
+    np.testing.assert_allclose(sol.positions[:, :2], 0.0, atol=1e-9)
+    ea = robot.rod.backbone.youngs_modulus_gpa * 1e3 * robot.rod.backbone.area_mm2
+    # segment 1 carries all six tendons (15 N), segment 2 the last three (6 N)
+    expected = 400.0 - 200.0 * 15.0 / ea - 200.0 * 6.0 / ea
+    assert sol.tip_position[2] == pytest.approx(expected, abs=1e-6)
+    assert sol.tip_position[2] < 400.0 - 1e-3
+
+
+def test_equilibrium_residuals_vanish(demo) -> None:
+    """Rod-only wrench from the strains at every node vs a free-body balance of the distal part."""
+    _, model = demo
+    f_tip = np.array([0.2, -0.3, 0.1])
+    tau = np.array([2.0, 0.0, 1.0, 0.0, 1.5, 0.0])
+    sol = RodSolver(model).solve_tensions(tau, tip_force=f_tip)
+    assert sol.converged
+    kse, kbt = model.kse[0], model.kbt[0]
+    tip = sol.tip_position
+    for node in range(0, model.h.size + 1, 5):
+        rot, p = sol.rotations[node], sol.positions[node]
+        v, u = sol.strains[node, :3], sol.strains[node, 3:]
+        n_rod = rot @ (kse * (v - [0, 0, 1]))
+        m_rod = rot @ (kbt * u)
+        step = max(node - 1, 0)  # recorded node strains belong to the step ending there
+        act = model.act[step] > 0
+        n_tot, m_tot = n_rod.copy(), m_rod.copy()
+        for i in np.flatnonzero(act):
+            q = v + np.cross(u, model.r[i])
+            t = rot @ q / np.linalg.norm(q)
+            n_tot += tau[i] * t
+            m_tot += tau[i] * np.cross(rot @ model.r[i], t)
+        # distal part: only the tip force acts on it (tendon forces are internal)
+        np.testing.assert_allclose(n_tot, f_tip, atol=1e-6)
+        np.testing.assert_allclose(m_tot, np.cross(tip - p, f_tip), atol=1e-4)
+
+
+CASES = [
+    # single tendons 1-8 N (proximal and distal), S shapes, spatial, tip forces up to 1 N
+    ([1, 0, 0, 0, 0, 0], [0, 0, 0]),
+    ([0, 0, 0, 0, 8, 0], [0, 0, 0]),
+    ([0, 0, 0, 0, 0, 4], [0, 0, 0]),
+    ([4, 0, 0, 0, 2, 2], [0, 0, 0]),      # S shape
+    ([0, 3, 0, 1.5, 0, 0], [0, 0, 0]),    # S shape
+    ([2, 1, 0, 0, 1, 3], [0, 0, 0]),      # spatial
+    ([0, 0, 2, 1, 0, 0], [0.5, 0, 0]),
+    ([3, 0, 0, 0, 0, 0], [0, 0, -1.0]),
+    ([0, 0, 0, 0, 2, 0], [0, 1.0, 0]),
+    ([0, 0, 0, 0, 0, 0], [0.3, 0.3, 0]),
+]
+
+
+@pytest.mark.parametrize("tau,force", CASES[:4])
+def test_against_rucker_reference(demo, tau, force) -> None:
+    _check_reference(demo, tau, force)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tau,force", CASES[4:])
+def test_against_rucker_reference_more(demo, tau, force) -> None:
+    _check_reference(demo, tau, force)
+
+
+def _check_reference(demo, tau, force) -> None:
+    _, model = demo
+    sol = RodSolver(model).solve_tensions(tau, tip_force=force)
+    assert sol.converged
+    guess = sol.strains[0]  # a start only: fsolve must drive its own residual to zero
+    tip, rot, res = rucker_reference.solve(
+        model.section_lengths, model.kse[0], model.kbt[0], model.r, model.tendon_end_section,
+        tau, np.array(force, float), np.zeros(3), guess)
+    assert res < 1e-4   # the reference's own fsolve residual (N, N mm)
+    assert np.linalg.norm(tip - sol.tip_position) < 0.05   # target: 1 mm
+    np.testing.assert_allclose(rot, sol.tip_rotation, atol=1e-3)
+
+
+def test_warm_start_reuses_the_solution(demo) -> None:
+    _, model = demo
+    solver = RodSolver(model)
+    first = solver.solve_tensions([0, 0, 0, 0, 2, 0], tip_force=[0, 0.2, 0])
+    again = solver.solve_tensions([0, 0, 0, 0, 2.01, 0], tip_force=[0, 0.2, 0])
+    assert first.converged and again.converged
+    assert again.evaluations < first.evaluations
+
+
+def test_gravity_and_disk_weights_bend_a_horizontal_rod() -> None:
+    robot = load_rod_robot(DEMO, ["gravity_m_per_s2=0.5", "gravity_direction=[1, 0, 0]",
+                                  "rod.backbone.density_kg_per_m3=6450",
+                                  "rod.sections.1.disk_mass_kg=0.001"])
+    model = rod_model(robot)
+    sol = RodSolver(model).solve_tensions(np.zeros(6), gravity=[0.5, 0, 0])
+    assert sol.converged
+    # small deflection of a cantilever: distributed q L^4 / 8EI plus the disks
+    q = 6450e-9 * robot.rod.backbone.area_mm2 * 0.5
+    ei = _ei(robot)
+    w_dist = q * 400.0**4 / (8 * ei)
+    w_disks = sum(0.001 * 0.5 * a**2 * (3 * 400.0 - a) / (6 * ei)
+                  for a in np.arange(220.0, 401.0, 20.0))
+    assert sol.tip_position[0] == pytest.approx(w_dist + w_disks, rel=0.03)
+
+
+def test_displacement_control_and_slack(demo) -> None:
+    _, model = demo
+    solver = RodSolver(model)
+    y = np.array([0, 3.0, 0, 0, -2.0, 0])     # pull t5, release t2 (same side)
+    sol = solver.solve_displacements(y, stiffness=5.0, pretension=1.0)
+    assert sol.converged
+    ends = model.section_end_nodes[model.tendon_end_section]
+    dpath = sol.path_lengths[ends, np.arange(6)] - model.tendon_lengths0
+    expected = np.maximum(5.0 * (dpath - y + 1.0 / 5.0), 0.0)
+    np.testing.assert_allclose(sol.tensions, expected, atol=1e-6)
+    assert sol.tensions[4] > 2.0            # pulled cable carries more than the pretension
+    assert (sol.tensions >= 0).all()
+    assert sol.tensions[1] < 1e-9           # the released cable went slack
+    assert sol.tensions[3] > 1.0            # the antagonist (fixed motor) is stretched
+
+
+def test_cr3_rod_converges_under_gravity_and_load() -> None:
+    robot = load_rod_robot(CR3)
+    model = rod_model(robot)
+    assert model.n_tendons == 12
+    solver = RodSolver(model)
+    sol = solver.solve_tensions(np.r_[[12.0, 8, 8, 8], np.full(8, 8.0)],
+                                tip_force=[0, 0, -0.1], gravity=[0, 0, -9.81])
+    # below the upright rod's buckling load (pi^2 EI / 4 L^2 ~ 0.25 N with fixed tensions)
+    assert sol.converged and sol.tip_position[0] > 50.0
+    unloaded = RodSolver(model).solve_tensions(np.r_[[12.0, 8, 8, 8], np.full(8, 8.0)])
+    assert sol.tip_position[0] > unloaded.tip_position[0] + 1.0   # the weights bend it further
+
+
+@pytest.mark.parametrize("override,key", [
+    ("rod.tendons.0.radius_mm=13", "rod.tendons.0.radius_mm"),
+    ("rod.backbone.youngs_modulus_gpa=-1", "rod.backbone.youngs_modulus_gpa"),
+    ("rod.sections.0.length_mm=0", "rod.sections.0.length_mm"),
+    ("rod.tendons.3.end_section=5", "rod.tendons.3.end_section"),
+    ("rod.backbone.inner_radius_mm=0.8", "rod.backbone.inner_radius_mm"),
+])
+def test_non_physical_values_name_the_key(override: str, key: str) -> None:
+    from fuzzydsl.errors import FzError
+
+    with pytest.raises(FzError) as err:
+        load_rod_robot(DEMO, [override])
+    assert key in str(err.value)
+
+
+def test_statics_cli(tmp_path, capsys) -> None:
+    from fuzzydsl.cli.main import main
+
+    out = tmp_path / "s.json"
+    png = tmp_path / "s.png"
+    rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "0,0,0,0,3,0",
+               "--tip-force-n", "0,0.2,0", "--json", str(out), "--plot", str(png)])
+    assert rc == 0
+    data = json.loads(out.read_text())
+    assert data["converged"] and not data["diverged"]
+    assert len(data["tip_position_mm"]) == 3
+    rot = np.array(data["tip_rotation"])
+    np.testing.assert_allclose(rot @ rot.T, np.eye(3), atol=1e-6)
+    assert png.stat().st_size > 1000
+    assert math.isfinite(data["cc_tip_error_mm"])
+    rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "1,2"])
+    assert rc != 0
+    assert "6 tensions" in capsys.readouterr().err
