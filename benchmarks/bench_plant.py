@@ -49,8 +49,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robot", default=str(ROOT / "robots" / "cr3.yaml"))
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--no-cosserat", action="store_true", help="skip the Cosserat plant")
     args = ap.parse_args()
-    robot = load_robot(args.robot)
+    robot = load_robot(args.robot, ["plant.model=pcc"])
     mass = robot.plant.tip_load.disturbance_mass_kg
     cmd = _commands(robot, 2000)
 
@@ -71,10 +72,38 @@ def main() -> None:
     batch.schedule_tip_load([(mass, 0.0, 1e9)])
     rows.append(("1000 robots, tip load", 1e3, "ms",
                  time_steps(batch, cmd_b[:15], max(1, args.repeat // 2)), ""))
+    if not args.no_cosserat:
+        rows.extend(cosserat_rows(args.robot, cmd, mass, max(1, args.repeat // 3)))
     print(f"plant step ({robot.name}, all effects of the file on; best of {args.repeat})")
     for name, scale, unit, (wall, cpu), note in rows:
         print(f"  {name:28s} {wall * scale:9.2f} {unit} wall  {cpu * scale:9.2f} {unit} cpu"
               f"  {note}")
+
+
+def cosserat_rows(robot_file: str, cmd: np.ndarray, mass: float, repeat: int) -> list:
+    """Warm-started quasi-static steps of the Cosserat-rod plant (numba compiled once,
+    before timing)."""
+    robot = load_robot(robot_file, ["plant.model=cosserat"])
+    rows = []
+    single = Plant(robot, seed=0)
+    time_steps(single, cmd[:5], 1)   # compile / load the numba cache
+    rows.append(("cosserat, 1 robot", 1e3, "ms", time_steps(single, cmd[:200], repeat),
+                 "target <= 5 ms"))
+    single.schedule_tip_load([(mass, 0.0, 1e9)])
+    rows.append((f"cosserat, 1 robot, {1000 * mass:.0f} g", 1e3, "ms",
+                 time_steps(single, cmd[:100], repeat), ""))
+    batch = Plant(robot, batch=100, seed=0)
+    cmd_b = np.repeat(cmd[:12, None, :], 100, axis=1)
+    for u in cmd_b[:4]:    # warm start: the first steps build each robot's Jacobian
+        batch.step(u)
+    wall, cpu = time.perf_counter(), time.process_time()
+    for u in cmd_b[4:]:
+        batch.step(u)
+    n = len(cmd_b) - 4
+    rows.append(("cosserat, 100 robots (warm)", 1e3, "ms",
+                 ((time.perf_counter() - wall) / n, (time.process_time() - cpu) / n),
+                 "target <= 100 ms"))
+    return rows
 
 if __name__ == "__main__":
     main()

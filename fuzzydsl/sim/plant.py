@@ -168,7 +168,17 @@ class TrueState(_Lazy):
 
 
 class Plant:
-    """A batch of simulated robots; see the module docstring."""
+    """A batch of simulated robots; see the module docstring. A robot with
+    ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+
+    def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
+                **kwargs: Any) -> Any:
+        first = robot if isinstance(robot, RobotConfig) else next(iter(robot), None)
+        if cls is Plant and first is not None and first.plant.model == "cosserat":
+            from fuzzydsl.sim.cosserat_plant import CosseratPlant
+
+            return CosseratPlant(robot, *args, **kwargs)
+        return super().__new__(cls)
 
     def __init__(
         self,

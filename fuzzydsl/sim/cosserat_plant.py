@@ -1,0 +1,168 @@
+r"""The Cosserat-rod plant (``plant.model: cosserat``): same interface as :class:`~fuzzydsl.sim.
+plant.Plant` (``reset``, ``step(motor_mm, t)``, ``schedule_tip_load``, ``tip_mass``), but the
+shape comes from the rod mechanics (:mod:`fuzzydsl.sim.cosserat`), not from PCC formulas.
+
+The actuation chain per control period:
+
+1. **Backlash** — each cable end follows its motor through a play operator of width
+   ``plant.backlash_mm`` (as the PCC plant).
+2. **Cable elasticity, slack** — cable ``i`` carries :math:`T_i = k[\Delta\ell_i - y_i +
+   T_{pre}/k]_+`: the motor position ``y`` (after the play), the change of the cable's path
+   length :math:`\Delta\ell_i` in the *bent* rod (integrated along the rod, not the arc
+   formula), the pretension. Solved together with the rod (coupled shooting,
+   :meth:`RodSolver.solve_displacements`).
+3. **Capstan friction at the disks, direction dependent** — along the robot the tension is
+   :math:`T_i(s) = T_i\,e^{-\mu\sigma_i\psi(s)}`, :math:`\psi(s)` the wrap angle from the
+   motor to ``s`` (``plant.routing_wrap_deg`` plus the backbone's bending up to ``s``, from the
+   previous step's shape), :math:`\sigma_i\in[-1, 1]` the sliding state: +1 while the cable is
+   being pulled in (tension drops towards the anchor), -1 while it is paid out (it rises), in
+   between while it sticks; :math:`\sigma` moves by :math:`-\Delta y/w`,
+   :math:`w = 2\mu\psi_{tot}T/k` (the stretch that reverses the friction). That is the
+   hysteresis of a real tendon robot.
+4. **Loads** — the rod's and disks' weights (``rod:``) and the tip mass of the schedule, under
+   ``plant.gravity_*``.
+5. **Hole misalignment, sensor** — as the PCC plant (the rod's tendons sit at the misaligned
+   hole angles; the same marker/orientation noise).
+
+``plant.effects.elasticity: false`` has no meaning here (the rod needs elastic cables to be
+position controlled); ``friction``, ``backlash``, ``misalignment``, ``tip_load`` and the sensor
+noise switch as in the PCC plant. A rod solve that does not converge raises ``FzError`` naming
+the robot and time: the run stops cleanly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fuzzydsl.errors import FzError, Span
+from fuzzydsl.robot.config import RobotConfig
+from fuzzydsl.robot.kinematics import pitch_yaw_roll
+from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
+from fuzzydsl.sim.params import PlantParams, build_params
+from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, TrueState
+
+Array = NDArray[np.float64]
+
+
+class CosseratPlant:
+    """A batch of Cosserat-rod robots; see the module docstring."""
+
+    def __init__(self, robot: RobotConfig | Sequence[RobotConfig], batch: int | None = None,
+                 seed: int | None = 0, fast: bool | None = None) -> None:
+        del fast  # one kernel serves every batch size
+        if isinstance(robot, RobotConfig):
+            robots = [robot] * (1 if batch is None else int(batch))
+        else:
+            robots = list(robot)
+            if batch is not None and batch != len(robots):
+                raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
+        if not robots:
+            raise ValueError("a plant needs at least one robot")
+        self.robots: tuple[RobotConfig, ...] = tuple(robots)
+        self.batch = len(robots)
+        self.period_s = robots[0].controller.period_s
+        self._rng = np.random.default_rng(seed)
+        self.params: PlantParams = build_params(robots, self._rng)
+        self._scalar = None   # read by the shared schedule_tip_load
+        self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(robots)]
+        self.solvers = [RodSolver(m) for m in self.models]
+        self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
+        self.reset()
+
+    @property
+    def time(self) -> float:
+        """Time of the last step (0 after ``reset``)."""
+        return self._t
+
+    @property
+    def hole_angles_rad(self) -> Array:
+        """The true (possibly misaligned) hole angles ``(B, 12)``."""
+        return self.params.beta
+
+    def schedule_tip_load(self, events: Sequence[tuple[float, float, float]],
+                          rows: ArrayLike | None = None) -> None:
+        """As :meth:`fuzzydsl.sim.plant.Plant.schedule_tip_load`."""
+        from fuzzydsl.sim.plant import Plant
+
+        Plant.schedule_tip_load(self, events, rows)  # type: ignore[arg-type]
+
+    def tip_mass(self, t: float) -> Array:
+        """Mass (kg) hanging at each robot's tip at time ``t``, ``(B,)``."""
+        ev = self.params.events
+        on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
+        return (ev[:, :, 0] * on).sum(axis=1)
+
+    def reset(self) -> tuple[Measurement, TrueState]:
+        """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
+        self._t = 0.0
+        self._y = np.zeros((self.batch, 12))
+        self._sigma = np.zeros((self.batch, 12))
+        for s in self.solvers:
+            s.reset()
+        self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
+        self._tension = self.params.pretension.copy()
+        return self._settle(self.tip_mass(0.0))
+
+    def step(self, motor_mm: ArrayLike, t: float | None = None) -> tuple[Measurement, TrueState]:
+        """Move the motors to ``motor_mm`` (``(12,)`` or ``(B, 12)``) and settle at ``t``."""
+        t = self._t + self.period_s if t is None else float(t)
+        u = np.asarray(motor_mm, dtype=float)
+        if u.shape == (12,):
+            u = np.broadcast_to(u, (self.batch, 12))
+        elif u.shape != (self.batch, 12):
+            raise FzError(f"motor displacements must have shape (12,) or ({self.batch}, 12), "
+                          f"got {u.shape}")
+        p = self.params
+        half = 0.5 * p.backlash[:, None]
+        y_new = np.clip(self._y, u - half, u + half)
+        # friction sliding state: pulling in (dy < 0) drives sigma to +1
+        psi_tot = p.wrap0[:, None] + np.array([w[-1] if w.size else 0.0
+                                               for w in self._wrap_steps])[:, None]
+        width = 2.0 * p.friction[:, None] * psi_tot * self._tension / p.k_cable
+        dy = y_new - self._y
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ds = np.where(width > 1e-12, -dy / np.maximum(width, 1e-12), -np.sign(dy) * 2.0)
+        self._sigma = np.clip(self._sigma + ds, -1.0, 1.0)
+        self._y = y_new
+        self._t = t
+        return self._settle(self.tip_mass(t))
+
+    def _settle(self, mass: Array) -> tuple[Measurement, TrueState]:
+        p = self.params
+        b_n = self.batch
+        ends = np.zeros((b_n, 3, 3))
+        rots = np.zeros((b_n, 3, 3))
+        bend = np.zeros((b_n, 3, 2))
+        tension = np.zeros((b_n, 12))
+        for b, (model, solver) in enumerate(zip(self.models, self.solvers, strict=True)):
+            psi = p.wrap0[b] + self._wrap_steps[b]
+            profile = np.exp(-p.friction[b] * self._sigma[b][None, :] * psi[:, None])
+            g = p.gravity[b]
+            sol = solver.solve_displacements(self._y[b], p.k_cable[b], p.pretension[b],
+                                             tip_force=mass[b] * g, gravity=g, profile=profile)
+            if not sol.converged:
+                raise FzError(f"Cosserat plant: the rod solve of robot {b} "
+                              f"({self.robots[b].name}) did not converge at t = {self._t:g} s "
+                              f"({sol.status}); the run stops here (diverged)",
+                              Span(self.robots[b].source))
+            ends[b] = sol.positions[model.section_end_nodes]
+            rots[b] = sol.tip_rotation
+            bend[b] = section_bend(sol.rotations, model.section_end_nodes)
+            tension[b] = sol.tensions
+            # wrap angle of the cables up to each step: bending accumulated from the base
+            kappa = np.hypot(sol.strains[1:, 3], sol.strains[1:, 4])
+            self._wrap_steps[b] = np.concatenate([[0.0], np.cumsum(kappa * model.h)[:-1]])
+        self._tension = tension
+        pitch, yaw, roll = pitch_yaw_roll(rots)
+        pitch_d, yaw_d, roll_d = np.degrees(pitch), np.degrees(yaw), np.degrees(roll)
+        z = self._rng.standard_normal((b_n, NOISE_PER_STEP))
+        markers = np.concatenate([np.zeros((b_n, 1, 3)), ends], axis=1)
+        markers = markers + p.sigma_pos[:, None, None] * z[:, :12].reshape(-1, 4, 3)
+        meas = Measurement(self._t, markers, pitch_d + p.sigma_ang * z[:, 12],
+                           yaw_d + p.sigma_ang * z[:, 13])
+        state = TrueState(self._t, bend, ends, rots, pitch_d, yaw_d, roll_d, tension,
+                          self._y.copy(), tension <= 0.0, mass)
+        return meas, state
