@@ -26,10 +26,14 @@ from fuzzydsl.sim import cosserat_kernel as ker
 Array = NDArray[np.float64]
 
 #: Shooting stops when every moment residual is below this times ``EI_max / L`` (a rotation
-#: error of ~1e-9 rad) and every cable-stretch residual below :data:`STRETCH_TOL_MM`.
-MOMENT_TOL = 1e-9
-STRETCH_TOL_MM = 1e-8
+#: error of ~1e-8 rad, ~1e-6 mm at the tip) and every cable-stretch residual below
+#: :data:`STRETCH_TOL_MM`.
+MOMENT_TOL = 1e-8
+STRETCH_TOL_MM = 1e-7
 MAX_ITER = 40
+#: A cable whose solved tension is below this is slack (the tension unknown is converged to
+#: ``k * STRETCH_TOL_MM`` of zero).
+SLACK_TOL_N = 1e-5
 #: A failed solve is retried by walking from the last solved loads in up to 2**depth steps.
 CONTINUATION_DEPTH = 5
 
@@ -185,7 +189,12 @@ class RodSolution:
 class RodSolver:
     """Shooting solver for one rod, keeping the warm start (unknowns, Jacobian, strains)."""
 
-    def __init__(self, model: RodModel) -> None:
+    def __init__(self, model: RodModel, consistent: bool = True) -> None:
+        #: re-solve the strains exactly at every node of the solution (one more rod
+        #: integration); the plant, which reads only shapes and tensions, turns it off
+        self.consistent = consistent
+        #: start from the linear extrapolation of the last two solutions (quasi-static runs)
+        self.predict = not consistent
         self.model = model
         nt = model.n_tendons
         self._rec = np.zeros((model.h.size + 1, 15 + nt + 6))
@@ -203,6 +212,7 @@ class RodSolver:
         self._jac_ok = {False: False, True: False}
         self._vu = {False: _straight_vu(), True: _straight_vu()}
         self._last: dict[bool, tuple[Array, ...]] = {}
+        self._x_older: dict[bool, Array] = {}
 
     # ------------------------------------------------------------------ API
     def solve_tensions(self, tensions: ArrayLike, tip_force: ArrayLike = (0, 0, 0),
@@ -275,7 +285,10 @@ class RodSolver:
         rec = self._rec
         dim = 15 + nt
         x = self._x[disp]
-        tensions = np.maximum(x[3:], 0.0) if disp else loads[0].copy()
+        if disp:  # slack cables (solved to within the tolerance of zero) carry exactly 0
+            tensions = np.where(x[3:] > SLACK_TOL_N, x[3:], 0.0)
+        else:
+            tensions = loads[0].copy()
         return RodSolution(
             status == 0, ("converged", "not converged", "integration failed")[status],
             rec[:, 0:3].copy(), rec[:, 3:12].reshape(-1, 3, 3).copy(), rec[:, 12:15].copy(),
@@ -293,15 +306,20 @@ class RodSolver:
         tol = np.concatenate([np.full(3, self._tol_m), np.full(nx - 3, STRETCH_TOL_MM)])
         x, jac, vu = self._x[disp], self._jac[disp], self._vu[disp]
         x_prev, jac_prev, vu_prev = x.copy(), jac.copy(), vu.copy()
+        older = self._x_older.get(disp)
+        if older is not None and self.predict:
+            x += x - older   # linear extrapolation of a smoothly moving solution
         status, evals, res = ker.solve_one(
             x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, prof,
             m.act, m.r, k, stretch0, np.asarray(ell0, dtype=float), scale, tol, MAX_ITER, vu,
-            self._rec)
+            self._rec, self.consistent)
         if status == 0:
             self._jac_ok[disp] = True
             self._last[disp] = loads
+            self._x_older[disp] = x_prev
         else:  # keep the last good warm start
             x[:], jac[:], vu[:] = x_prev, jac_prev, vu_prev
+            self._x_older.pop(disp, None)
         return status, evals, res
 
 

@@ -38,9 +38,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-#: Newton on the stage strains stops when the update is below this (relative); the error left
-#: is then of its square (quadratic convergence).
-STRAIN_TOL = 1e-8
+#: Newton on the stage strains (dimensionless v, u in 1/mm) stops when the update is below
+#: this; the error left is then of its square (quadratic convergence), ~1e-12.
+STRAIN_TOL = 1e-6
 STRAIN_MAX_IT = 30
 
 
@@ -162,7 +162,8 @@ def _strains(nb: np.ndarray, mb: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
             big = max(big, abs(f[k]))
         if not np.isfinite(big):
             return False
-        if big < STRAIN_TOL * (1.0 + abs(vu[3]) + abs(vu[4]) + abs(vu[5])):
+        # quadratic convergence: after an update of size d the error left is ~d^2
+        if big < STRAIN_TOL:
             return True
     return False
 
@@ -211,7 +212,8 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     local tensions, ``act`` ``(S, nt)`` 1 where the tendon is present, ``nstart`` ``(S, 3)``
     the force just after each step's start, ``w`` ``(S, 3)`` distributed force per length.
     ``vu`` (6) is the strain guess in and the tip strains out. ``rec`` ``(S+1, 15+nt+6)``
-    receives the state (and strains) at each node when ``record``, else only its last row."""
+    receives the state and strains at each node; with ``record`` the strains are re-solved at
+    the node itself (else they are the last RK stage's, within O(h) of it)."""
     ns = h.shape[0]
     nt = r.shape[0]
     dim = 15 + nt
@@ -226,9 +228,7 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     k4 = np.empty(dim)
     yt = np.empty(dim)
     n = np.empty(3)
-    vu0 = vu.copy()
-    if record:
-        rec[0, :dim] = y
+    rec[0, :dim] = y
     for j in range(ns):
         hj = h[j]
         tj = tau[j]
@@ -236,9 +236,8 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
         n[:] = nstart[j]
         if not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, k1):
             return False
-        if record and j == 0:
+        if j == 0:
             rec[0, dim:dim + 6] = vu
-            vu0[:] = vu
         n[:] = nstart[j] - 0.5 * hj * w[j]
         yt[:] = y + 0.5 * hj * k1
         if not _deriv(yt, n, kse[j], kbt[j], tj, aj, r, vu, k2):
@@ -251,15 +250,11 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
         if not _deriv(yt, n, kse[j], kbt[j], tj, aj, r, vu, k4):
             return False
         y += hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        if record:
-            # strains consistent with the node's state (the last stage's are at y + h k3)
-            if not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, yt):
-                return False
-            rec[j + 1, :dim] = y
-            rec[j + 1, dim:dim + 6] = vu
-    if not record:
-        rec[-1, :dim] = y
-        rec[-1, dim:dim + 6] = vu
+        # strains consistent with the node's state (the last stage's are at y + h k3)
+        if record and not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, yt):
+            return False
+        rec[j + 1, :dim] = y
+        rec[j + 1, dim:dim + 6] = vu
     if not np.all(np.isfinite(y)):
         return False
     return True
@@ -308,9 +303,11 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
               fpt: np.ndarray, ftip: np.ndarray, ltip: np.ndarray, tau_motor: np.ndarray,
               prof: np.ndarray, act: np.ndarray, r: np.ndarray, k: np.ndarray,
               stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray, tol: np.ndarray,
-              max_iter: int, vu: np.ndarray, rec: np.ndarray) -> tuple[int, int, float]:
+              max_iter: int, vu: np.ndarray, rec: np.ndarray,
+              consistent: bool) -> tuple[int, int, float]:
     """Newton/Broyden shooting for one robot; ``x``, ``jac``, ``vu`` are updated in place
-    (the warm start of the next call) and ``rec`` holds the solution's nodes.
+    (the warm start of the next call) and ``rec`` holds the solution's nodes (node strains
+    re-solved exactly when ``consistent``).
     Returns (status: 0 converged / 1 not converged / 2 integration failed, rod integrations,
     scaled residual norm)."""
     nx = x.shape[0]
@@ -401,12 +398,14 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
                     jac[i, c] += d * s[c]
         x[:] = xt
         f[:] = fn
-    # final pass records the nodes of the accepted solution
-    vu[:] = vu_base
-    if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r, ltip, k,
-                     stretch0, ell0, vu, rec, True, f):
-        return 2, evals, np.inf
-    evals += 1
+    # ``rec`` holds the last evaluation, which is the accepted solution; a final pass only
+    # when the node strains must be exactly consistent (statics output, residual checks)
+    if consistent and status == 0:
+        vu[:] = vu_base
+        if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r, ltip,
+                         k, stretch0, ell0, vu, rec, True, f):
+            return 2, evals, np.inf
+        evals += 1
     # the base strains are the next call's guess
     vu[:] = rec[0, 15 + r.shape[0]:21 + r.shape[0]]
     return status, evals, fnorm

@@ -68,7 +68,7 @@ class CosseratPlant:
         self.params: PlantParams = build_params(robots, self._rng)
         self._scalar = None   # read by the shared schedule_tip_load
         self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(robots)]
-        self.solvers = [RodSolver(m) for m in self.models]
+        self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
         self.reset()
 

@@ -174,7 +174,7 @@ def test_displacement_control_and_slack(demo) -> None:
     np.testing.assert_allclose(sol.tensions, expected, atol=1e-6)
     assert sol.tensions[4] > 2.0            # pulled cable carries more than the pretension
     assert (sol.tensions >= 0).all()
-    assert sol.tensions[1] < 1e-9           # the released cable went slack
+    assert sol.tensions[1] == 0.0           # the released cable went slack
     assert sol.tensions[3] > 1.0            # the antagonist (fixed motor) is stretched
 
 
