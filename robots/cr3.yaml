@@ -119,8 +119,10 @@ rod:
   disk_radius_mm: 6.35
   # Not given. Five disks per section (11 mm apart) stand for the vertebrae; 1 g each
   # (an aluminium vertebra of 12.7 mm x ~3 mm with holes weighs ~0.6 g; two per disk).
-  # Two RK4 steps per disk: 30 steps, tip error ~1e-3 mm against a converged integration.
-  steps_per_disk: 2
+  # One RK4 step per disk (15 steps): the tip is within 0.004 mm of a 10-steps-per-disk
+  # integration even at 100 deg of bending with the 100 g load (far below the 0.15 mm sensor
+  # noise), at half the cost of two.
+  steps_per_disk: 1
   sections:
     - {name: base, disks: 5, disk_mass_kg: 0.001}
     - {name: middle, disks: 5, disk_mass_kg: 0.001}

@@ -203,6 +203,10 @@ class RodSolver:
         ei = float(model.kbt[:, :2].max())
         self._mscale = ei / model.length
         self._tol_m = MOMENT_TOL * self._mscale
+        self._scale_tol = {
+            d: (np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx - 3)]),
+                np.concatenate([np.full(3, self._tol_m), np.full(nx - 3, STRETCH_TOL_MM)]))
+            for d, nx in ((False, 3), (True, 3 + nt))}
 
     def reset(self) -> None:
         """Forget the warm start."""
@@ -237,9 +241,7 @@ class RodSolver:
         ``k_i [Δpath_i - y_i + T_pre,i / k_i]_+`` (tension only), ``Δpath`` the change of its
         path length in the rod. Solved together with the rod (coupled shooting)."""
         nt = self.model.n_tendons
-        y = np.broadcast_to(np.asarray(displacement, dtype=float), (nt,))
-        k = np.broadcast_to(np.asarray(stiffness, dtype=float), (nt,)).copy()
-        pre = np.broadcast_to(np.asarray(pretension, dtype=float), (nt,))
+        y, k, pre = (_vector(a, nt) for a in (displacement, stiffness, pretension))
         x = self._x[True]
         self._pretension_stretch = pre / k
         if not self._jac_ok[True]:
@@ -301,9 +303,7 @@ class RodSolver:
         tau, ftip, ltip, gvec, prof, stretch0 = loads
         w = m.mass_per_length[:, None] * gvec[None, :]
         fpt = m.node_mass[:, None] * gvec[None, :]
-        nx = 3 + (m.n_tendons if disp else 0)
-        scale = np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx - 3)])
-        tol = np.concatenate([np.full(3, self._tol_m), np.full(nx - 3, STRETCH_TOL_MM)])
+        scale, tol = self._scale_tol[disp]
         x, jac, vu = self._x[disp], self._jac[disp], self._vu[disp]
         x_prev, jac_prev, vu_prev = x.copy(), jac.copy(), vu.copy()
         older = self._x_older.get(disp)
@@ -323,6 +323,11 @@ class RodSolver:
         return status, evals, res
 
 
+def _vector(a: ArrayLike, n: int) -> Array:
+    v = np.asarray(a, dtype=float)
+    return np.full(n, float(v)) if v.ndim == 0 else v.reshape(n)
+
+
 def _straight_vu() -> Array:
     vu = np.zeros(6)
     vu[2] = 1.0
@@ -337,15 +342,13 @@ def gravity_vector(magnitude: float, direction: ArrayLike) -> Array:
 
 
 def section_bend(rotations: Array, section_end_nodes: NDArray[np.intp]) -> Array:
-    """Equivalent PCC bend vector ``(n_sections, 2)`` of each section from its end frames:
-    ``θ (cos φ, sin φ)`` of the relative rotation's bending part."""
-    out = np.zeros((section_end_nodes.size, 2))
-    prev = np.eye(3)
-    for s, node in enumerate(section_end_nodes):
-        rel = prev.T @ rotations[node]
-        z = rel[:, 2]
-        theta = math.atan2(math.hypot(z[0], z[1]), z[2])
-        phi = math.atan2(z[1], z[0])
-        out[s] = theta * math.cos(phi), theta * math.sin(phi)
-        prev = rotations[node]
-    return out
+    """Equivalent PCC bend vector ``(..., n_sections, 2)`` of each section from the frames
+    ``rotations`` ``(..., S+1, 3, 3)``: ``θ (cos φ, sin φ)`` of the bending part of the rotation
+    from the section's start frame to its end frame."""
+    ends = rotations[..., section_end_nodes, :, :]
+    starts = np.concatenate([np.broadcast_to(np.eye(3), ends[..., :1, :, :].shape),
+                             ends[..., :-1, :, :]], axis=-3)
+    z = np.einsum("...ji,...j->...i", starts, ends[..., :, 2])   # end z-axis in start frame
+    theta = np.arctan2(np.hypot(z[..., 0], z[..., 1]), z[..., 2])
+    phi = np.arctan2(z[..., 1], z[..., 0])
+    return np.stack([theta * np.cos(phi), theta * np.sin(phi)], axis=-1)

@@ -135,7 +135,7 @@ class CosseratPlant:
         b_n = self.batch
         ends = np.zeros((b_n, 3, 3))
         rots = np.zeros((b_n, 3, 3))
-        bend = np.zeros((b_n, 3, 2))
+        sec_rots = np.zeros((b_n, 3, 3, 3))
         tension = np.zeros((b_n, 12))
         for b, (model, solver) in enumerate(zip(self.models, self.solvers, strict=True)):
             psi = p.wrap0[b] + self._wrap_steps[b]
@@ -150,12 +150,13 @@ class CosseratPlant:
                               Span(self.robots[b].source))
             ends[b] = sol.positions[model.section_end_nodes]
             rots[b] = sol.tip_rotation
-            bend[b] = section_bend(sol.rotations, model.section_end_nodes)
+            sec_rots[b] = sol.rotations[model.section_end_nodes]
             tension[b] = sol.tensions
             # wrap angle of the cables up to each step: bending accumulated from the base
             kappa = np.hypot(sol.strains[1:, 3], sol.strains[1:, 4])
             self._wrap_steps[b] = np.concatenate([[0.0], np.cumsum(kappa * model.h)[:-1]])
         self._tension = tension
+        bend = section_bend(sec_rots, np.arange(3))
         pitch, yaw, roll = pitch_yaw_roll(rots)
         pitch_d, yaw_d, roll_d = np.degrees(pitch), np.degrees(yaw), np.degrees(roll)
         z = self._rng.standard_normal((b_n, NOISE_PER_STEP))
