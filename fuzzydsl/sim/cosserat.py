@@ -13,7 +13,6 @@ mm / N / N mm / kg; gravity in m/s^2 (then a mass in kg weighs ``m g`` N).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 

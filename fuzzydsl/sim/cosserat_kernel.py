@@ -409,3 +409,48 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     # the base strains are the next call's guess
     vu[:] = rec[0, 15 + r.shape[0]:21 + r.shape[0]]
     return status, evals, fnorm
+
+
+@njit(cache=True)
+def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.ndarray,
+                has_older: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
+                mpl: np.ndarray, node_mass: np.ndarray, gravity: np.ndarray,
+                ftip: np.ndarray, prof: np.ndarray, act: np.ndarray, r: np.ndarray,
+                k: np.ndarray, stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray,
+                tol: np.ndarray, max_iter: int, vu: np.ndarray, rec: np.ndarray,
+                status: np.ndarray, evals: np.ndarray) -> None:
+    """:func:`solve_one` in displacement mode for ``B`` robots of the same grid (leading axis
+    ``b`` on every array), with the linear-extrapolation predictor; a robot that fails keeps
+    its previous warm start (``status[b] != 0``) for the caller's continuation."""
+    nb = x.shape[0]
+    nt = r.shape[1]
+    zeros3 = np.zeros(3)
+    tau0 = np.zeros(nt)
+    for b in range(nb):
+        xp = x[b].copy()
+        jp = jac[b].copy()
+        vp = vu[b].copy()
+        if has_older[b]:
+            x[b] += xp - x_older[b]
+        g = gravity[b]
+        ns = h.shape[1]
+        w = np.empty((ns, 3))
+        for j in range(ns):
+            w[j] = mpl[b, j] * g
+        fpt = np.empty((ns + 1, 3))
+        for j in range(ns + 1):
+            fpt[j] = node_mass[b, j] * g
+        st, ev, _ = solve_one(x[b], jac[b], jac_ok[b], True, h[b], kse[b], kbt[b], w, fpt,
+                              ftip[b], zeros3, tau0, prof[b], act[b], r[b], k[b], stretch0[b],
+                              ell0[b], scale[b], tol[b], max_iter, vu[b], rec[b], False)
+        status[b] = st
+        evals[b] = ev
+        if st == 0:
+            jac_ok[b] = True
+            x_older[b] = xp
+            has_older[b] = True
+        else:
+            x[b] = xp
+            jac[b] = jp
+            vu[b] = vp
+            has_older[b] = False

@@ -70,7 +70,37 @@ class CosseratPlant:
         self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(robots)]
         self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
+        shapes = {(m.h.size, m.n_tendons) for m in self.models}
+        self._batched = len(shapes) == 1
+        if self._batched:
+            self._stack()
         self.reset()
+
+    def _stack(self) -> None:
+        """Stacked arrays of the batch kernel (all robots on the same grid)."""
+        ms = self.models
+        self._bh = np.stack([m.h for m in ms])
+        self._bkse = np.stack([m.kse for m in ms])
+        self._bkbt = np.stack([m.kbt for m in ms])
+        self._bmpl = np.stack([m.mass_per_length for m in ms])
+        self._bnode = np.stack([m.node_mass for m in ms])
+        self._bact = np.stack([m.act for m in ms])
+        self._br = np.stack([m.r for m in ms])
+        self._bell0 = np.stack([m.tendon_lengths0 for m in ms])
+        self._bscale = np.stack([s._scale_tol[True][0] for s in self.solvers])
+        self._btol = np.stack([s._scale_tol[True][1] for s in self.solvers])
+        b, nt = len(ms), ms[0].n_tendons
+        nx = 3 + nt
+        self._brec = np.zeros((b, ms[0].h.size + 1, 15 + nt + 6))
+        self._bx = np.zeros((b, nx))
+        self._bjac = np.zeros((b, nx, nx))
+        self._bjac_ok = np.zeros(b, dtype=np.bool_)
+        self._bx_older = np.zeros((b, nx))
+        self._bhas_older = np.zeros(b, dtype=np.bool_)
+        self._bvu = np.zeros((b, 6))
+        self._bvu[:, 2] = 1.0
+        self._bx[:, 3:] = self.params.pretension
+        self._last_loads: tuple[Array, Array, Array] | None = None
 
     @property
     def time(self) -> float:
@@ -102,6 +132,8 @@ class CosseratPlant:
         self._sigma = np.zeros((self.batch, 12))
         for s in self.solvers:
             s.reset()
+        if self._batched:
+            self._stack()
         self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
         self._tension = self.params.pretension.copy()
         return self._settle(self.tip_mass(0.0))
@@ -130,31 +162,90 @@ class CosseratPlant:
         self._t = t
         return self._settle(self.tip_mass(t))
 
+    def _profile(self, b: int) -> Array:
+        p = self.params
+        psi = p.wrap0[b] + self._wrap_steps[b]
+        return np.exp(-p.friction[b] * self._sigma[b][None, :] * psi[:, None])
+
+    def _solve_one(self, b: int, mass: float) -> object:
+        p = self.params
+        g = p.gravity[b]
+        sol = self.solvers[b].solve_displacements(self._y[b], p.k_cable[b], p.pretension[b],
+                                                  tip_force=mass * g, gravity=g,
+                                                  profile=self._profile(b))
+        if not sol.converged:
+            raise FzError(f"Cosserat plant: the rod solve of robot {b} "
+                          f"({self.robots[b].name}) did not converge at t = {self._t:g} s "
+                          f"({sol.status}); the run stops here (diverged)",
+                          Span(self.robots[b].source))
+        return sol
+
+    def _solve_batched(self, mass: Array) -> tuple[Array, Array, Array, Array]:
+        from fuzzydsl.sim import cosserat_kernel as ker
+        from fuzzydsl.sim.cosserat import MAX_ITER, SLACK_TOL_N
+
+        p = self.params
+        b_n = self.batch
+        prof = np.stack([self._profile(b) for b in range(b_n)]) * self._bact
+        stretch0 = p.pretension / p.k_cable - self._y
+        status = np.zeros(b_n, dtype=np.int64)
+        evals = np.zeros(b_n, dtype=np.int64)
+        ker.solve_batch(self._bx, self._bjac, self._bjac_ok, self._bx_older, self._bhas_older,
+                        self._bh, self._bkse, self._bkbt, self._bmpl, self._bnode, p.gravity,
+                        mass[:, None] * p.gravity, prof, self._bact, self._br, p.k_cable,
+                        stretch0, self._bell0, self._bscale, self._btol, MAX_ITER, self._bvu,
+                        self._brec, status, evals)
+        for b in np.flatnonzero(status != 0):   # continuation on the robots that failed
+            solver = self.solvers[b]
+            solver._x[True][:] = self._bx[b]
+            solver._jac[True][:] = self._bjac[b]
+            solver._jac_ok[True] = bool(self._bjac_ok[b])
+            solver._vu[True][:] = self._bvu[b]
+            if self._last_loads is None:
+                solver._last.pop(True, None)
+            else:  # the loads the warm start belongs to, for the continuation
+                lm, lprof, ls0 = self._last_loads
+                solver._last[True] = (np.zeros(12), lm[b] * p.gravity[b], np.zeros(3),
+                                      p.gravity[b], lprof[b], ls0[b])
+            self._solve_one(b, mass[b])
+            self._bx[b], self._bjac[b] = solver._x[True], solver._jac[True]
+            self._bjac_ok[b], self._bvu[b] = True, solver._vu[True]
+            self._bhas_older[b] = False
+            self._brec[b] = solver._rec
+        rec = self._brec
+        self._last_loads = (mass.copy(), prof, stretch0)
+        nodes = self.models[0].section_end_nodes
+        ends = rec[:, nodes, 0:3]
+        frames = rec[:, :, 3:12].reshape(b_n, -1, 3, 3)
+        rots = frames[:, -1]
+        sec_rots = frames[:, nodes]
+        x_t = self._bx[:, 3:]
+        tension = np.where(x_t > SLACK_TOL_N, x_t, 0.0)
+        dim = 15 + 12
+        kappa = np.hypot(rec[:, 1:, dim + 3], rec[:, 1:, dim + 4])
+        wrap = np.cumsum(kappa * self._bh, axis=1)
+        for b in range(b_n):
+            self._wrap_steps[b] = np.concatenate([[0.0], wrap[b, :-1]])
+        return ends, rots, sec_rots, tension
+
     def _settle(self, mass: Array) -> tuple[Measurement, TrueState]:
         p = self.params
         b_n = self.batch
-        ends = np.zeros((b_n, 3, 3))
-        rots = np.zeros((b_n, 3, 3))
-        sec_rots = np.zeros((b_n, 3, 3, 3))
-        tension = np.zeros((b_n, 12))
-        for b, (model, solver) in enumerate(zip(self.models, self.solvers, strict=True)):
-            psi = p.wrap0[b] + self._wrap_steps[b]
-            profile = np.exp(-p.friction[b] * self._sigma[b][None, :] * psi[:, None])
-            g = p.gravity[b]
-            sol = solver.solve_displacements(self._y[b], p.k_cable[b], p.pretension[b],
-                                             tip_force=mass[b] * g, gravity=g, profile=profile)
-            if not sol.converged:
-                raise FzError(f"Cosserat plant: the rod solve of robot {b} "
-                              f"({self.robots[b].name}) did not converge at t = {self._t:g} s "
-                              f"({sol.status}); the run stops here (diverged)",
-                              Span(self.robots[b].source))
-            ends[b] = sol.positions[model.section_end_nodes]
-            rots[b] = sol.tip_rotation
-            sec_rots[b] = sol.rotations[model.section_end_nodes]
-            tension[b] = sol.tensions
-            # wrap angle of the cables up to each step: bending accumulated from the base
-            kappa = np.hypot(sol.strains[1:, 3], sol.strains[1:, 4])
-            self._wrap_steps[b] = np.concatenate([[0.0], np.cumsum(kappa * model.h)[:-1]])
+        if self._batched:
+            ends, rots, sec_rots, tension = self._solve_batched(mass)
+        else:
+            ends = np.zeros((b_n, 3, 3))
+            rots = np.zeros((b_n, 3, 3))
+            sec_rots = np.zeros((b_n, 3, 3, 3))
+            tension = np.zeros((b_n, 12))
+            for b in range(b_n):
+                sol = self._solve_one(b, mass[b])
+                model = self.models[b]
+                ends[b] = sol.positions[model.section_end_nodes]
+                rots[b] = sol.tip_rotation
+                sec_rots[b] = sol.rotations[model.section_end_nodes]
+                tension[b] = sol.tensions
+                self._wrap_steps[b] = _wrap(sol.strains, model.h)
         self._tension = tension
         bend = section_bend(sec_rots, np.arange(3))
         pitch, yaw, roll = pitch_yaw_roll(rots)
@@ -167,3 +258,9 @@ class CosseratPlant:
         state = TrueState(self._t, bend, ends, rots, pitch_d, yaw_d, roll_d, tension,
                           self._y.copy(), tension <= 0.0, mass)
         return meas, state
+
+
+def _wrap(strains: Array, h: Array) -> Array:
+    """Wrap angle of the cables at the start of each step: bending accumulated from the base."""
+    kappa = np.hypot(strains[1:, 3], strains[1:, 4])
+    return np.concatenate([[0.0], np.cumsum(kappa * h)[:-1]])

@@ -93,3 +93,26 @@ def test_cosserat_without_rod_section_is_refused() -> None:
     raw["plant"]["model"] = "fem"
     with pytest.raises(FzError, match="plant.model"):
         robot_from_dict(raw)
+
+
+def test_batched_kernel_and_per_robot_path_agree() -> None:
+    """Same-grid batches go through the batch kernel, mixed grids robot by robot: a mixed
+    batch must reproduce each robot's own single-robot plant."""
+    robots = [load_robot(CR3, QUIET),
+              load_robot(CR3, QUIET + ["plant.cable_stiffness_n_per_mm=8"]),
+              load_robot(CR3, QUIET + ["rod.sections.0.disks=4"])]
+    mixed = Plant(robots)
+    assert not mixed._batched
+    same = Plant(robots[:2])
+    assert same._batched
+    singles = [Plant(r) for r in robots]
+    for pl in (mixed, same, *singles):
+        pl.reset()
+    for k in range(1, 6):
+        u = _motor(robots[0], -0.6 * k, 0.3 * k, section=k % 2)
+        tips_mixed = mixed.step(u)[1].tip_position_mm
+        tips_same = same.step(u)[1].tip_position_mm
+        tips_single = np.concatenate([pl.step(u)[1].tip_position_mm for pl in singles])
+        np.testing.assert_allclose(tips_mixed, tips_single, atol=1e-5)
+        np.testing.assert_allclose(tips_same, tips_single[:2], atol=1e-5)
+    assert np.linalg.norm(tips_single[0] - tips_single[1]) > 0.1   # the robots differ
