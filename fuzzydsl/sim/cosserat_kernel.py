@@ -418,15 +418,20 @@ def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.
                 ftip: np.ndarray, prof: np.ndarray, act: np.ndarray, r: np.ndarray,
                 k: np.ndarray, stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray,
                 tol: np.ndarray, max_iter: int, vu: np.ndarray, rec: np.ndarray,
-                status: np.ndarray, evals: np.ndarray) -> None:
+                dead: np.ndarray, status: np.ndarray, evals: np.ndarray) -> None:
     """:func:`solve_one` in displacement mode for ``B`` robots of the same grid (leading axis
     ``b`` on every array), with the linear-extrapolation predictor; a robot that fails keeps
-    its previous warm start (``status[b] != 0``) for the caller's continuation."""
+    its previous warm start (``status[b] != 0``) for the caller's continuation; robots marked
+    ``dead`` are skipped (``status`` 3)."""
     nb = x.shape[0]
     nt = r.shape[1]
     zeros3 = np.zeros(3)
     tau0 = np.zeros(nt)
     for b in range(nb):
+        if dead[b]:   # diverged before: not solved again
+            status[b] = 3
+            evals[b] = 0
+            continue
         xp = x[b].copy()
         jp = jac[b].copy()
         vp = vu[b].copy()

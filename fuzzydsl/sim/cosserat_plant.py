@@ -26,8 +26,10 @@ The actuation chain per control period:
 
 ``plant.effects.elasticity: false`` has no meaning here (the rod needs elastic cables to be
 position controlled); ``friction``, ``backlash``, ``misalignment``, ``tip_load`` and the sensor
-noise switch as in the PCC plant. A rod solve that does not converge raises ``FzError`` naming
-the robot and time: the run stops cleanly.
+noise switch as in the PCC plant. A robot whose rod solve does not converge (even by load
+continuation) is *diverged*: ``plant.diverged[b]`` / ``state.diverged`` is set and its pose is
+NaN from then on (the experiments report ``diverged: true``); the other robots of the batch go
+on.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fuzzydsl.errors import FzError, Span
+from fuzzydsl.errors import FzError
 from fuzzydsl.robot.config import RobotConfig
 from fuzzydsl.robot.kinematics import pitch_yaw_roll
 from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
@@ -129,6 +131,8 @@ class CosseratPlant:
         """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
         self._t = 0.0
         self._y = np.zeros((self.batch, 12))
+        #: robots whose rod solve did not converge: their state is NaN from then on
+        self.diverged = np.zeros(self.batch, dtype=bool)
         self._sigma = np.zeros((self.batch, 12))
         for s in self.solvers:
             s.reset()
@@ -167,17 +171,20 @@ class CosseratPlant:
         psi = p.wrap0[b] + self._wrap_steps[b]
         return np.exp(-p.friction[b] * self._sigma[b][None, :] * psi[:, None])
 
-    def _solve_one(self, b: int, mass: float) -> object:
+    def _solve_one(self, b: int, mass: float) -> object | None:
+        """One robot's rod solve (with continuation); ``None`` when it did not converge,
+        which marks the robot diverged from then on."""
         p = self.params
         g = p.gravity[b]
+        if self.diverged[b] or not np.all(np.isfinite(self._y[b])):
+            self.diverged[b] = True
+            return None
         sol = self.solvers[b].solve_displacements(self._y[b], p.k_cable[b], p.pretension[b],
                                                   tip_force=mass * g, gravity=g,
                                                   profile=self._profile(b))
         if not sol.converged:
-            raise FzError(f"Cosserat plant: the rod solve of robot {b} "
-                          f"({self.robots[b].name}) did not converge at t = {self._t:g} s "
-                          f"({sol.status}); the run stops here (diverged)",
-                          Span(self.robots[b].source))
+            self.diverged[b] = True
+            return None
         return sol
 
     def _solve_batched(self, mass: Array) -> tuple[Array, Array, Array, Array]:
@@ -190,12 +197,13 @@ class CosseratPlant:
         stretch0 = p.pretension / p.k_cable - self._y
         status = np.zeros(b_n, dtype=np.int64)
         evals = np.zeros(b_n, dtype=np.int64)
+        self.diverged |= ~np.isfinite(self._y).all(axis=1)
         ker.solve_batch(self._bx, self._bjac, self._bjac_ok, self._bx_older, self._bhas_older,
                         self._bh, self._bkse, self._bkbt, self._bmpl, self._bnode, p.gravity,
                         mass[:, None] * p.gravity, prof, self._bact, self._br, p.k_cable,
-                        stretch0, self._bell0, self._bscale, self._btol, MAX_ITER, self._bvu,
-                        self._brec, status, evals)
-        for b in np.flatnonzero(status != 0):   # continuation on the robots that failed
+                        np.nan_to_num(stretch0), self._bell0, self._bscale, self._btol,
+                        MAX_ITER, self._bvu, self._brec, self.diverged, status, evals)
+        for b in np.flatnonzero((status == 1) | (status == 2)):  # continuation on failures
             solver = self.solvers[b]
             solver._x[True][:] = self._bx[b]
             solver._jac[True][:] = self._bjac[b]
@@ -207,7 +215,8 @@ class CosseratPlant:
                 lm, lprof, ls0 = self._last_loads
                 solver._last[True] = (np.zeros(12), lm[b] * p.gravity[b], np.zeros(3),
                                       p.gravity[b], lprof[b], ls0[b])
-            self._solve_one(b, mass[b])
+            if self._solve_one(b, mass[b]) is None:
+                continue
             self._bx[b], self._bjac[b] = solver._x[True], solver._jac[True]
             self._bjac_ok[b], self._bvu[b] = True, solver._vu[True]
             self._bhas_older[b] = False
@@ -221,6 +230,10 @@ class CosseratPlant:
         sec_rots = frames[:, nodes]
         x_t = self._bx[:, 3:]
         tension = np.where(x_t > SLACK_TOL_N, x_t, 0.0)
+        if self.diverged.any():
+            ends, rots, sec_rots = ends.copy(), rots.copy(), sec_rots.copy()
+            for arr in (ends, rots, sec_rots, tension):
+                arr[self.diverged] = np.nan
         dim = 15 + 12
         kappa = np.hypot(rec[:, 1:, dim + 3], rec[:, 1:, dim + 4])
         wrap = np.cumsum(kappa * self._bh, axis=1)
@@ -240,6 +253,9 @@ class CosseratPlant:
             tension = np.zeros((b_n, 12))
             for b in range(b_n):
                 sol = self._solve_one(b, mass[b])
+                if sol is None:
+                    ends[b] = rots[b] = sec_rots[b] = tension[b] = np.nan
+                    continue
                 model = self.models[b]
                 ends[b] = sol.positions[model.section_end_nodes]
                 rots[b] = sol.tip_rotation
@@ -257,6 +273,7 @@ class CosseratPlant:
                            yaw_d + p.sigma_ang * z[:, 13])
         state = TrueState(self._t, bend, ends, rots, pitch_d, yaw_d, roll_d, tension,
                           self._y.copy(), tension <= 0.0, mass)
+        state.diverged = self.diverged.copy()  # type: ignore[attr-defined]
         return meas, state
 
 

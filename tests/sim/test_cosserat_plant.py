@@ -116,3 +116,18 @@ def test_batched_kernel_and_per_robot_path_agree() -> None:
         np.testing.assert_allclose(tips_mixed, tips_single, atol=1e-5)
         np.testing.assert_allclose(tips_same, tips_single[:2], atol=1e-5)
     assert np.linalg.norm(tips_single[0] - tips_single[1]) > 0.1   # the robots differ
+
+
+def test_a_robot_that_cannot_be_solved_is_reported_diverged() -> None:
+    robot = load_robot(CR3, QUIET)
+    for robots in ([robot, robot], [robot, load_robot(CR3, QUIET + ["rod.sections.0.disks=4"])]):
+        plant = Plant(robots)
+        plant.reset()
+        u = np.zeros((2, 12))
+        u[0, 0] = np.nan             # a broken command for robot 0 only
+        _, st = plant.step(u)
+        assert st.diverged.tolist() == [True, False]
+        assert np.isnan(st.tip_position_mm[0]).all()
+        assert np.isfinite(st.tip_position_mm[1]).all()
+        _, st = plant.step(np.zeros((2, 12)))   # stays diverged, the other robot goes on
+        assert st.diverged.tolist() == [True, False] and np.isfinite(st.tip_position_mm[1]).all()
