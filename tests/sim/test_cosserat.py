@@ -224,3 +224,15 @@ def test_statics_cli(tmp_path, capsys) -> None:
     rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "1,2"])
     assert rc != 0
     assert "6 tensions" in capsys.readouterr().err
+
+
+def test_statics_cli_reports_a_failed_solve_as_diverged(tmp_path, capsys) -> None:
+    from fuzzydsl.cli.main import main
+
+    out = tmp_path / "d.json"
+    rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "0,0,0,0,300,0",
+               "--tip-force-n", "50,0,0", "--json", str(out)])
+    assert rc == 2
+    data = json.loads(out.read_text())
+    assert data["diverged"] and not data["converged"] and data["tip_position_mm"] is None
+    assert "did not converge" in capsys.readouterr().out
