@@ -4,12 +4,15 @@ Numbers are written with Python's shortest round-trip ``repr`` (``nan``, ``inf``
 ``loads(dumps(s)) == s`` for every system FLL can express. What FLL cannot express is refused
 with an :class:`FzError` naming it, never silently changed:
 
-* the ``linspace`` grid (fuzzylite always integrates with the midpoint rule);
+* nothing for the ``linspace`` grid: fuzzylite integrates with the midpoint rule, so the
+  same sample points are written as a midpoint grid on a range widened by half a step (a
+  comment says so; reading the file back gives that range);
 * a resolution, grid or weighting on a defuzzifier that does not use it;
 * ``height`` on ``constant``, ``linear`` and ``function`` terms (fuzzylite ignores it there);
 * disabled rules; functions fuzzylite lacks (``hypot``, ``expm1``); multi-line descriptions
   or descriptions containing ``#``.
 
+Implicit defaults (activation, resolution, weighting) are written as their values.
 Rule tables are expanded into rules (their one meaning, :mod:`fuzzydsl.passes.tables`). The
 system ``kind``, declared properties and lint suppressions have no FLL form and are written
 as ``#`` comments for the reader; importing the file back leaves them out.
@@ -18,13 +21,15 @@ as ``#`` comments for the reader; importing the file back leaves them out.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 from fuzzydsl.errors import FzError
 from fuzzydsl.interop._formula_text import number as formula_number
 from fuzzydsl.interop._formula_text import positional
 from fuzzydsl.interop.fll_parse import FLL_FUNCTIONS
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.names import CONSTANTS, INTEGRAL_DEFUZZIFIERS
+from fuzzydsl.ir.names import CONSTANTS, DEFAULT_RESOLUTION, INTEGRAL_DEFUZZIFIERS
+from fuzzydsl.passes.defaults import explicit
 from fuzzydsl.passes.tables import block_rules
 
 __all__ = ["dumps", "fll_number"]
@@ -47,7 +52,12 @@ def fll_number(value: float) -> str:
 
 
 def dumps(system: ir.System) -> str:
-    """The system as FLL text; raises :class:`FzError` for what FLL cannot express."""
+    """The system as FLL text; raises :class:`FzError` for what FLL cannot express.
+
+    Defaults the IR leaves implicit are written out (:func:`fuzzydsl.passes.defaults.explicit`):
+    ``activation: General``, ``Centroid 1000``, ``WeightedAverage Automatic``; pyfuzzylite 8
+    refuses a rule block with ``activation: none``."""
+    system = explicit(system)
     lines = [f"Engine: {system.name}"]
     if system.description:
         lines.append(_INDENT + "description: " + _text(system.description, system, "system"))
@@ -63,6 +73,14 @@ def dumps(system: ir.System) -> str:
         lines += [_term(t, v.name) for t in v.terms]
     for v in system.outputs:
         lines.append(f"OutputVariable: {v.name}")
+        widened = _linspace_as_midpoint(v)
+        if widened is not None:
+            d = v.defuzzifier
+            assert d is not None and d.resolution is not None
+            lines.append(f"# {d.kind} on {d.resolution} points of [{fll_number(v.minimum)}, "
+                         f"{fll_number(v.maximum)}] both ends included (linspace), written as "
+                         "fuzzylite's midpoint grid on a range widened by half a step")
+            v = widened
         lines += _variable_head(v)
         lines.append(_INDENT + "aggregation: " + _class_or_none(v.aggregation))
         lines.append(_INDENT + "defuzzifier: " + _defuzzifier(v))
@@ -135,6 +153,26 @@ def _term(term: ir.Term, variable: str) -> str:
     return f"{head} {' '.join(words)}" if words else head
 
 
+def _linspace_as_midpoint(v: ir.OutputVariable) -> ir.OutputVariable | None:
+    """An output integrating on the ``linspace`` grid as one on fuzzylite's midpoint grid with
+    the same sample points: ``res`` points ``min + i*h`` (``h = (max-min)/(res-1)``) are the
+    midpoints of ``res`` steps over ``[min - h/2, max + h/2]``. The range is used for nothing
+    else in fuzzylite but ``lock-range``, which then can only differ for a default outside
+    ``[min, max]`` (refused)."""
+    d = v.defuzzifier
+    if d is None or d.kind not in INTEGRAL_DEFUZZIFIERS or d.grid != "linspace":
+        return None
+    res = d.resolution if d.resolution is not None else DEFAULT_RESOLUTION
+    if v.lock_range and math.isfinite(v.default) and not v.minimum <= v.default <= v.maximum:
+        raise _refuse(
+            f"output '{v.name}' integrates on the linspace grid, written for fuzzylite on a "
+            f"range widened by half a step, and locks its range with a default ({v.default}) "
+            "outside it: fuzzylite would clamp the default differently", d)
+    h = (v.maximum - v.minimum) / (res - 1) if res > 1 else 1.0
+    return replace(v, minimum=v.minimum - h / 2, maximum=v.maximum + h / 2,
+                   defuzzifier=replace(d, resolution=res, grid="midpoint"))
+
+
 def _defuzzifier(v: ir.OutputVariable) -> str:
     d = v.defuzzifier
     if d is None:
@@ -160,6 +198,15 @@ def _activation(act: ir.Activation | None, block: ir.RuleBlock) -> str:
     if act is None:
         return "none"
     name = fll_class(act.kind)
+    if act.kind in ("first", "last", "highest", "lowest", "threshold"):
+        # every parameter explicit: pyfuzzylite 8 reads `First` only with both of them
+        from fuzzydsl.semantics.activation import parameters
+
+        filled = parameters(act.kind, act.params, act.comparison)
+        if act.kind == "threshold":
+            act = replace(act, params=(filled[1],), comparison=filled[0])
+        else:
+            act = replace(act, params=tuple(float(p) for p in filled))
     if not act.params:
         return name
     if act.kind == "threshold":

@@ -186,7 +186,9 @@ def test_convert_fll_json_fll_round_trip(
     as_fll = tmp_path / "tip.fll"
     assert run(["convert", str(TIPPER), str(as_json)], capsys)[0] == 0
     assert run(["convert", str(as_json), str(as_fll)], capsys)[0] == 0
-    assert fuzzydsl.load(as_fll) == fuzzydsl.load(TIPPER)
+    from fuzzydsl.passes.defaults import explicit
+
+    assert fuzzydsl.load(as_fll) == explicit(fuzzydsl.load(TIPPER))
     # and fuzzylite reads what we wrote
     assert len(fl.FllImporter().from_file(as_fll).rule_blocks[0].rules) > 0
 
@@ -200,16 +202,19 @@ def test_convert_through_fz_when_available(
     code, _, err = run(["convert", str(TIPPER), str(as_fz)], capsys)
     assert code == 0, err
     assert run(["convert", str(as_fz), str(back)], capsys)[0] == 0
-    assert fuzzydsl.load(back) == fuzzydsl.load(TIPPER)
+    from fuzzydsl.passes.defaults import explicit
+
+    assert fuzzydsl.load(back) == explicit(fuzzydsl.load(TIPPER))
 
 
-def test_convert_refuses_linspace_to_fll_and_writes_nothing(
+def test_convert_linspace_to_fll_keeps_the_sample_points(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "out.fll"
     code, _, err = run(["convert", str(TIPPER), str(out), "--grid", "linspace"], capsys)
-    assert code == 1 and "linspace" in err and "--grid midpoint" in err
-    assert not out.exists()
+    assert code == 0, err
+    assert "linspace" in out.read_text()  # the comment says how the grid was written
+    assert len(fl.FllImporter().from_file(out).rule_blocks[0].rules) > 0
 
 
 def test_convert_bad_input_reports_file_line_col(

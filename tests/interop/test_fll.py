@@ -10,10 +10,12 @@ import fuzzylite as fl
 import numpy as np
 import pytest
 
+import fuzzydsl
 from fuzzydsl.errors import FzError
 from fuzzydsl.interop import fll
 from fuzzydsl.interop.fll_writer import fll_class
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.passes.defaults import explicit
 from fuzzydsl.passes.tables import expand_tables
 
 SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "conformance" / "fuzzylite"
@@ -270,7 +272,7 @@ def test_formula_reads_as_fuzzylite_reads_it(formula: str) -> None:
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_export_round_trips(path: Path) -> None:
     system = _load(path)
-    assert fll.loads(fll.dumps(system), "again.fll") == system
+    assert fll.loads(fll.dumps(system), "again.fll") == explicit(system)
 
 
 @pytest.mark.parametrize("path", FILES, ids=IDS)
@@ -312,7 +314,7 @@ def test_handmade_system_round_trips_with_exact_numbers() -> None:
     s = _system()
     text = fll.dumps(s)
     assert "1e-05" in text and "Highest 2" in text and "( x is not neg or x is any )" in text
-    assert fll.loads(text, "d.fll") == s
+    assert fll.loads(text, "d.fll") == explicit(s)
     engine = fl.FllImporter().from_string(text)
     assert engine.rule_blocks[0].activation.rules == 2
 
@@ -325,7 +327,7 @@ def test_export_expands_rule_tables() -> None:
     ))
     s = replace(s, blocks=(replace(s.blocks[0], items=(table,)),))
     back = fll.loads(fll.dumps(s), "t.fll")
-    assert back == expand_tables(s)
+    assert back == explicit(expand_tables(s))
     assert len(back.blocks[0].items) == 2
 
 
@@ -342,7 +344,8 @@ def test_negative_and_tiny_numbers_in_formulas_survive() -> None:
 
 
 REFUSED = [
-    (dict(defuzzifier=ir.Defuzzifier("centroid", 101, "linspace")), "linspace"),
+    (dict(defuzzifier=ir.Defuzzifier("centroid", 101, "linspace"), lock_range=True,
+          default=9.0), "linspace"),
     (dict(defuzzifier=ir.Defuzzifier("weighted_average", 100)), "no resolution"),
     (dict(terms=(ir.Term("c", "constant", (1.0,), 0.5),)), "height"),
     (dict(description="two\nlines"), "description"),
@@ -390,7 +393,7 @@ def test_kind_and_properties_become_comments() -> None:
                 properties=(ir.Property("bounded", "y", args=(-2.5, 2.5)),))
     text = fll.dumps(s)
     assert "# kind: mamdani" in text and "# property" in text
-    assert fll.loads(text, "k.fll") == replace(s, kind=None, properties=())
+    assert fll.loads(text, "k.fll") == explicit(replace(s, kind=None, properties=()))
 
 
 def test_bare_threshold_activation_gets_fuzzylites_defaults() -> None:
@@ -399,3 +402,18 @@ def test_bare_threshold_activation_gets_fuzzylites_defaults() -> None:
     act = _activation(_Line("activation", "Threshold", "<t>", 1, 1, 13))
     assert (act.kind, act.params, act.comparison) == ("threshold", (0.0,), ">")
     assert fl.Threshold().comparator.value == ">" and fl.Threshold().threshold == 0.0
+
+
+def test_linspace_grid_is_written_as_the_same_points_for_fuzzylite() -> None:
+    """MATLAB's 101 points from min to max are fuzzylite's midpoints on a range widened by
+    half a step: pyfuzzylite gives our numbers."""
+    s = _system(defuzzifier=ir.Defuzzifier("centroid", 101, "linspace"))
+    text = fll.dumps(s)
+    assert "linspace" in text and "range: -2.525 2.525" in text and "Centroid 101" in text
+    engine = fl.FllImporter().from_string(text)
+    ours = fuzzydsl.compile(s, target="numpy")
+    for x in (-0.9, -0.2, 0.0, 0.35, 0.8):
+        engine.input_variable("x").value = x
+        engine.process()
+        want = float(np.asarray(ours.evaluate(np.array([[x]]))).ravel()[0])
+        assert abs(float(np.asarray(engine.output_variable("y").value).ravel()[0]) - want) < 1e-12

@@ -1,4 +1,4 @@
-"""Property: any valid system FLL can express survives ``loads(dumps(s)) == s`` bit for bit,
+"""Property: any valid system FLL can express survives ``loads(dumps(s)) == explicit(s)`` bit for bit (implicit defaults written out),
 and fuzzylite reads the text to an engine with the same structure."""
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from fuzzydsl.interop import fll
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import SNORMS, TNORMS
+from fuzzydsl.passes.defaults import explicit
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 positive = st.floats(min_value=1e-6, max_value=1e3)
@@ -118,7 +119,7 @@ def _from_fuzzylite(node: object) -> ir.Antecedent:
 @given(systems())
 def test_dumps_then_loads_is_identity(system: ir.System) -> None:
     text = fll.dumps(system)
-    assert fll.loads(text, "gen.fll") == system
+    assert fll.loads(text, "gen.fll") == explicit(system)
     engine = fl.FllImporter().from_string(text)
     assert [v.name for v in engine.input_variables] == list(system.input_names)
     theirs_rules = engine.rule_blocks[0].rules

@@ -53,7 +53,9 @@ def test_save_then_load_gives_the_same_system(tmp_path: Path, ext: str) -> None:
     system = fuzzydsl.load(HYBRID)
     out = tmp_path / f"copy{ext}"
     fuzzydsl.save(system, str(out))
-    assert fuzzydsl.load(out) == system
+    from fuzzydsl.passes.defaults import explicit
+
+    assert fuzzydsl.load(out) == (explicit(system) if ext == ".fll" else system)
 
 
 def test_fz_round_trip_when_the_language_front_end_exists(tmp_path: Path) -> None:
@@ -104,10 +106,11 @@ def test_json_syntax_error_has_a_position(tmp_path: Path) -> None:
 
 def test_text_level_loads_dumps_by_extension() -> None:
     from fuzzydsl.interop import dumps, loads
+    from fuzzydsl.passes.defaults import explicit
 
     system = fuzzydsl.load(TIPPER)
     for ext in (".fll", ".json"):
-        assert loads(dumps(system, ext), ext, "t") == system
+        assert loads(dumps(system, ext), ext, "t") == (explicit(system) if ext == ".fll" else system)
     with pytest.raises(FzError, match="unknown file format"):
         loads("", ".nope")
 
