@@ -1,4 +1,5 @@
-"""Property: any valid system FLL can express survives ``loads(dumps(s)) == explicit(s)`` bit for bit (implicit defaults written out),
+"""Property: any valid system FLL can express survives
+``loads(dumps(s)) == explicit(s)`` (implicit defaults written out) bit for bit,
 and fuzzylite reads the text to an engine with the same structure."""
 
 from __future__ import annotations

@@ -110,7 +110,8 @@ def test_text_level_loads_dumps_by_extension() -> None:
 
     system = fuzzydsl.load(TIPPER)
     for ext in (".fll", ".json"):
-        assert loads(dumps(system, ext), ext, "t") == (explicit(system) if ext == ".fll" else system)
+        want = explicit(system) if ext == ".fll" else system
+        assert loads(dumps(system, ext), ext, "t") == want
     with pytest.raises(FzError, match="unknown file format"):
         loads("", ".nope")
 
