@@ -123,6 +123,33 @@ NORM_ALIASES: dict[str, str] = {
 
 HEDGES: tuple[str, ...] = ("not", "very", "somewhat", "extremely", "seldom", "any")
 
+#: power hedges (Octave's fuzzy-logic-toolkit rule codes): ``pow_K`` is ``y ** K`` and
+#: ``root_K`` is ``y ** (1 / K)``, ``K`` a positive decimal written with ``_`` for its point
+#: (``pow_3``, ``pow_1_5``, ``root_3``)
+_POWER_HEDGE = re.compile(r"(pow|root)_([0-9]+)(?:_([0-9]+))?\Z")
+
+
+def power_hedge(name: str) -> float | None:
+    """The exponent of a power hedge name (``pow_1_5`` -> 1.5, ``root_2`` -> 0.5), else None."""
+    m = _POWER_HEDGE.match(name)
+    if m is None:
+        return None
+    k = float(m.group(2) + ("." + m.group(3) if m.group(3) else ""))
+    if k <= 0.0:
+        return None
+    return k if m.group(1) == "pow" else 1.0 / k
+
+
+def power_hedge_name(kind: str, tenths: int) -> str:
+    """``pow``/``root`` hedge name for the exponent ``tenths / 10`` (> 0)."""
+    whole, frac = divmod(int(tenths), 10)
+    return f"{kind}_{whole}" + (f"_{frac}" if frac else "")
+
+
+def is_hedge(name: str) -> bool:
+    """A named hedge of :data:`HEDGES` or a power hedge."""
+    return name in HEDGES or power_hedge(name) is not None
+
 DEFUZZIFIERS: tuple[str, ...] = (
     "centroid",
     "bisector",
@@ -141,7 +168,7 @@ DEFUZZIFIER_ALIASES: dict[str, str] = {
     "wtsum": "weighted_sum",
 }
 WEIGHTINGS: tuple[str, ...] = ("automatic", "takagi_sugeno", "tsukamoto")
-GRIDS: tuple[str, ...] = ("midpoint", "linspace")
+GRIDS: tuple[str, ...] = ("midpoint", "linspace", "trapezoid")
 DEFAULT_RESOLUTION = 1000  # fuzzylite's default
 
 ACTIVATIONS: tuple[str, ...] = (

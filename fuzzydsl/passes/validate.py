@@ -29,6 +29,7 @@ from fuzzydsl.ir.names import (
     SYSTEM_KINDS,
     TNORMS,
     WEIGHTINGS,
+    is_hedge,
     is_identifier,
 )
 from fuzzydsl.passes.tables import block_rules
@@ -152,7 +153,11 @@ class _Checker:
                 if not integral:
                     self.report(f"output '{o.name}': grid is for integral defuzzifiers only",
                                 d.span or o.span)
-                elif d.grid == "linspace" and d.resolution is not None and d.resolution < 2:
+                elif d.grid == "trapezoid" and d.kind == "bisector":
+                    self.report(f"output '{o.name}': the bisector has no trapezoid-grid form",
+                                d.span or o.span, "use grid linspace or midpoint")
+                elif (d.grid in ("linspace", "trapezoid") and d.resolution is not None
+                      and d.resolution < 2):
                     self.report(f"output '{o.name}': a linspace grid needs resolution >= 2",
                                 d.span or o.span)
             if d.weighting is not None:
@@ -254,7 +259,7 @@ class _Checker:
                         "is an 'and', 'or' or 'then' missing?")
             return var
         for i, h in enumerate(p.hedges):
-            if h not in HEDGES:
+            if not is_hedge(h):
                 self.report(f"unknown hedge '{h}'", p.span, suggest(h, HEDGES) or (
                     "a proposition is 'VARIABLE is [HEDGE ...] TERM'"))
             elif h == "any" and (consequent or i != len(p.hedges) - 1 or p.term is not None):

@@ -26,12 +26,14 @@ def grid(
     ``midpoint`` (fuzzylite, the default): :math:`x_i = \min + (i + \tfrac12)\,dx`,
     :math:`dx = (\max - \min)/\mathit{res}`, :math:`i = 0 \ldots \mathit{res} - 1`.
     ``linspace`` (MATLAB): ``res`` points from ``min`` to ``max``, both included.
+    ``trapezoid`` (Octave's fuzzy-logic-toolkit): the ``linspace`` points, integrated by the
+    trapezoidal rule (see :func:`integral`).
     ``resolution`` defaults to 1000.
     """
     res = DEFAULT_RESOLUTION if resolution is None else int(resolution)
     if kind in (None, "midpoint"):
         return minimum + (np.arange(res) + 0.5) * ((maximum - minimum) / res)
-    if kind == "linspace":
+    if kind in ("linspace", "trapezoid"):
         return np.linspace(minimum, maximum, res)
     raise ValueError(f"unknown grid {kind!r}")
 
@@ -83,6 +85,30 @@ def largest_of_maximum(x: Array, y: Array) -> Array:
 def mean_of_maximum(x: Array, y: Array) -> Array:
     r"""Mean of the ``x_i`` where ``y_i`` is the (positive) maximum."""
     return _nanmean_where(_maxima(y), x)
+
+
+@quiet
+def trapezoid_centroid(x: Array, y: Array) -> Array:
+    r"""Centroid by the trapezoidal rule, Octave's ``trapz(x, x.*y) / trapz(x, y)``: the
+    sums of :func:`centroid` with the two end points weighted by 1/2 (equal spacing)."""
+    y = np.atleast_2d(y)
+    w = np.ones(x.shape[-1])
+    w[0] = w[-1] = 0.5
+    if w.size == 1:
+        w[0] = 1.0
+    return (x * w * y).sum(axis=1) / (w * y).sum(axis=1)
+
+
+def integral(kind: str, grid_kind: str | None) -> Any:
+    """The integral defuzzifier ``kind`` on grid ``grid_kind``: the trapezoid grid changes
+    only the centroid (the maxima are the same points; a bisector on it is refused by the
+    readers that make it, :mod:`fuzzydsl.interop.fis`)."""
+    if grid_kind == "trapezoid":
+        if kind == "centroid":
+            return trapezoid_centroid
+        if kind == "bisector":
+            raise ValueError("the bisector has no trapezoid-grid form")
+    return INTEGRAL[kind]
 
 
 INTEGRAL = {

@@ -2,7 +2,8 @@ r"""Hedges: functions applied to a membership degree (fuzzylite 8).
 
 Hedges in a proposition are written outermost first (``not very small`` is
 ``not(very(small(x))))``); :func:`apply_hedges` applies them innermost first. ``any`` ignores its
-argument and gives 1; a proposition whose last hedge is ``any`` has no term.
+argument and gives 1; a proposition whose last hedge is ``any`` has no term. ``pow_K``/``root_K``
+are powers (:func:`power`).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from fuzzydsl.ir.names import power_hedge
 from fuzzydsl.semantics._quiet import quiet
 
 Array = np.ndarray
@@ -55,14 +57,36 @@ def any_(y: Any) -> Array:
     return np.full_like(np.asarray(y, dtype=float), 1.0)
 
 
-HEDGES: Mapping[str, Callable[[Any], Array]] = {
+def power(exponent: float) -> Callable[[Any], Array]:
+    r"""The power hedge :math:`h(y) = y^k` (``pow_K``; ``root_K`` is :math:`k = 1/K`), as Octave's
+    fuzzy-logic-toolkit applies rule codes (``2.3``: term 2 to the power 3)."""
+
+    @quiet
+    def hedge(y: Any) -> Array:
+        return np.asarray(y, dtype=float) ** exponent
+
+    return hedge
+
+
+class _Hedges(dict):  # type: ignore[type-arg]
+    """The named hedges, and power hedges made on first use from their name."""
+
+    def __missing__(self, name: str) -> Callable[[Any], Array]:
+        exponent = power_hedge(name)
+        if exponent is None:
+            raise KeyError(name)
+        self[name] = fn = power(exponent)
+        return fn
+
+
+HEDGES: Mapping[str, Callable[[Any], Array]] = _Hedges({
     "not": not_,
     "very": very,
     "somewhat": somewhat,
     "extremely": extremely,
     "seldom": seldom,
     "any": any_,
-}
+})
 
 
 def apply_hedges(hedges: Sequence[str], y: Any) -> Array:

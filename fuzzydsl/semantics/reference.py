@@ -228,7 +228,7 @@ class ReferenceEvaluator:
                     raise FzError(f"a rule block implying '{o.name}' has no implication", o.span)
                 mu = term_membership(a.term, x, r.inputs, r.values)
                 y = agg(y, TNORMS[a.implication](a.degree, mu))
-            value = _num(dz.INTEGRAL[dfz.kind](x, y[None, :]))
+            value = _num(dz.integral(dfz.kind, dfz.grid)(x, y[None, :]))
         else:
             groups = self._grouped(o, r)
             terms = {a.term.name: a.term for a in acts}

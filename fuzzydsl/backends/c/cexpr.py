@@ -16,7 +16,7 @@ import numpy as np
 from fuzzydsl.backends.c.literals import Real
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.names import CONSTANTS, FUNCTIONS
+from fuzzydsl.ir.names import CONSTANTS, FUNCTIONS, power_hedge
 
 HELPERS: tuple[str, ...] = (
     "min", "max", "clip", "triangle", "trapezoid", "rectangle", "semi_ellipse", "bell",
@@ -138,6 +138,9 @@ class Exprs:
                     f"{one} - {sqrt}({half} * ({one} - {y})))")
         if kind == "any":
             return one
+        exponent = power_hedge(kind)
+        if exponent is not None:  # Octave's rule-code powers
+            return f"{self.fn('pow')}({y}, {self.lit(exponent)})"
         raise FzError(f"unknown hedge {kind!r}")
 
     # ------------------------------------------------------------ terms

@@ -169,6 +169,14 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
     if res < 1:
         raise FzError(f"output '{var.name}': resolution must be at least 1", dfz.span)
     kind = dfz.grid or "midpoint"
+    if kind == "trapezoid":  # Octave's trapz: same points as linspace, ends weighted 1/2
+        if dfz.kind != "centroid":
+            kind = "linspace"  # the maxima do not depend on the weights
+        else:
+            raise FzError(
+                f"output '{var.name}': the C backend has no trapezoidal-rule centroid (Octave's "
+                "grid trapezoid)", dfz.span,
+                hint="evaluate with the NumPy backend, or use grid linspace (MATLAB's sums)")
     terms: dict[str, ir.Term] = {}
     for s in o.slots:
         terms.setdefault(s.term.name, s.term)

@@ -116,8 +116,9 @@ class OutputPlan:
         o = self.var
         d = o.defuzzifier
         assert d is not None
-        self.defuzzify = dz.INTEGRAL[d.kind].raw  # type: ignore[attr-defined]
-        self.is_centroid = d.kind == "centroid"
+        self.defuzzify = dz.integral(d.kind, d.grid).raw
+        # the plain centroid has fast paths (a dot product, analytic, fused); the trapezoid one not
+        self.is_centroid = d.kind == "centroid" and d.grid != "trapezoid"
         self.x = dz.grid(o.minimum, o.maximum, d.resolution, d.grid)
         self.x_col = self.x[None, :]
         if self.slots and o.aggregation is None:
@@ -170,7 +171,7 @@ class OutputPlan:
                     unique,
                     unique and ks == list(range(len(self.slots))),
                 ))
-            if d.kind == "centroid" and len(by_impl) == 1:
+            if self.is_centroid and len(by_impl) == 1:
                 impl = next(iter(by_impl))
                 self.analytic = AnalyticCentroid.build(self.x, M[self.impl_groups[0].terms], impl)
 
