@@ -62,3 +62,31 @@ class FzErrors(FzError):
 
     def render(self) -> str:
         return "\n".join(e.render() for e in self.errors)
+
+
+class FzWarning(UserWarning):
+    """A user-facing warning: the input was accepted with a change the user should know about
+    (e.g. a renamed duplicate). Rendered as ``FILE:LINE:COL: warning: message``."""
+
+    def __init__(self, message: str, span: Span | None = None, hint: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.span = span
+        self.hint = hint
+
+    def render(self) -> str:
+        where = f"{self.span}: " if self.span is not None else ""
+        text = f"{where}warning: {self.message}"
+        if self.hint:
+            text += f"\n  hint: {self.hint}"
+        return text
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+def warn(message: str, span: Span | None = None, hint: str | None = None) -> None:
+    """Issue an :class:`FzWarning` (the CLI prints it as ``FILE:LINE:COL: warning: ...``)."""
+    import warnings
+
+    warnings.warn(FzWarning(message, span, hint), stacklevel=2)

@@ -46,7 +46,7 @@ import math
 import re
 from pathlib import Path
 
-from fuzzydsl.errors import FzError, Span
+from fuzzydsl.errors import FzError, Span, warn
 from fuzzydsl.interop._fis_text import (
     Line,
     Section,
@@ -59,6 +59,7 @@ from fuzzydsl.interop._fis_text import (
     unquote,
     value_range,
 )
+from fuzzydsl.interop._octave import constraint_violated
 from fuzzydsl.interop.fll_parse import parse_formula
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import (
@@ -74,9 +75,14 @@ from fuzzydsl.ir.names import (
     TNORMS,
     canonical,
     is_identifier,
+    power_hedge_name,
 )
 
-__all__ = ["loads", "dumps", "MATLAB_RESOLUTION", "MATLAB_GRID", "FIS_EXTRA_TERMS", "HEDGE_CODES"]
+__all__ = ["loads", "dumps", "MATLAB_RESOLUTION", "MATLAB_GRID", "FIS_EXTRA_TERMS", "HEDGE_CODES",
+           "DIALECTS"]
+
+#: the ``.fis`` dialects: MATLAB's evalfis, Octave's fuzzy-logic-toolkit 0.4.6, fuzzylite
+DIALECTS = ("matlab", "octave", "fuzzylite")
 
 MATLAB_RESOLUTION = 101  # evalfis's default NumSamplePoints
 MATLAB_GRID = "linspace"
@@ -116,7 +122,8 @@ def loads(
 ) -> ir.System:
     """Parse ``.fis`` text into a validated :class:`fuzzydsl.ir.System`.
 
-    ``dialect`` (``"matlab"`` or ``"fuzzylite"``) overrides the detection from ``Version``;
+    ``dialect`` (``"matlab"``, ``"octave"`` or ``"fuzzylite"``, see :data:`DIALECTS`) overrides
+    the detection from ``Version`` (which never picks ``octave``: its files look like MATLAB's);
     ``resolution``/``grid`` replace the integration of integral defuzzifiers (default:
     :data:`MATLAB_RESOLUTION` points, :data:`MATLAB_GRID`).
     """
@@ -130,8 +137,8 @@ def loads(
     sysd = system_values(system_sec[0])
     if dialect is None:
         dialect = detect_dialect(sysd, mentions_fuzzylite)
-    elif dialect not in ("matlab", "fuzzylite"):
-        raise FzError(f"unknown .fis dialect '{dialect}'", hint="matlab or fuzzylite")
+    elif dialect not in DIALECTS:
+        raise FzError(f"unknown .fis dialect '{dialect}'", hint=" or ".join(DIALECTS))
     reader = _Reader(filename, dialect, sysd, sections)
     system = reader.system()
     system = with_integration(system, resolution, grid)
@@ -160,7 +167,12 @@ class _Reader:
 
     @property
     def matlab(self) -> bool:
-        return self.dialect == "matlab"
+        """MATLAB's file format (the ``matlab`` and ``octave`` dialects)."""
+        return self.dialect in ("matlab", "octave")
+
+    @property
+    def octave(self) -> bool:
+        return self.dialect == "octave"
 
     def system(self) -> ir.System:
         sysd = self.sysd
@@ -172,6 +184,7 @@ class _Reader:
             stem = re.sub(r"\W", "_", Path(self.file).stem)
             name = stem if is_identifier(stem) else "fis"
         self.type = unquote(sysd["Type"]).lower() if "Type" in sysd else "mamdani"
+        self.type = {"mamfis": "mamdani", "sugfis": "sugeno"}.get(self.type, self.type)
         if self.type not in _TYPES:
             raise FzError(f"unsupported FIS type '{self.type}'", sysd["Type"].span(),
                           hint="mamdani or sugeno (fuzzylite also: hybrid, tsukamoto)")
@@ -187,7 +200,7 @@ class _Reader:
         self.inputs = tuple(inputs)  # type: ignore[arg-type]
         self.outputs = tuple(outputs)  # type: ignore[arg-type]
         blocks = self._rules()
-        n_rules = sum(len(b.items) for b in blocks)
+        n_rules = self.n_file_rules
         if "NumRules" in sysd and integer(sysd["NumRules"]) != n_rules:
             raise FzError(f"NumRules={integer(sysd['NumRules'])} but [Rules] has {n_rules}",
                           sysd["NumRules"].span())
@@ -231,17 +244,15 @@ class _Reader:
         if "NumMFs" in keys and integer(keys["NumMFs"]) != len(mfs):
             raise FzError(f"NumMFs={integer(keys['NumMFs'])} but {len(mfs)} MF line(s) follow",
                           keys["NumMFs"].span())
-        terms = tuple(self._term(line, is_output) for line in mfs)
-        names = [t.name for t in terms]
-        for i, n in enumerate(names):
-            if n in names[:i]:
-                raise FzError(f"term '{n}' defined twice in '{vname}'", mfs[i].span())
+        terms = self._unique_names(vname, [self._term(line, is_output) for line in mfs], mfs)
         enabled = self._flag(keys.get("Enabled"), True)
         span = keys["Name"].span()
         if not is_output:
             return ir.InputVariable(vname, lo, hi, terms, enabled=enabled, span=span)
         defuzzifier, aggregation = self._defuzzifier(vname, terms, lo, hi, sec)
         default = (lo + hi) / 2.0 if self.matlab else math.nan
+        if self.octave:
+            default = _octave_default(defuzzifier.kind, lo, hi)
         if "Default" in keys:
             default = number(keys["Default"].value, keys["Default"].span(), "Default")
         return ir.OutputVariable(
@@ -250,6 +261,25 @@ class _Reader:
             lock_range=self._flag(keys.get("LockRange"), False),
             enabled=enabled, span=span,
         )
+
+    @staticmethod
+    def _unique_names(vname: str, terms: list[ir.Term], mfs: list[Line]) -> tuple[ir.Term, ...]:
+        """MATLAB addresses MFs by index, so two may share a name: the later ones get
+        ``NAME_2``, ``NAME_3`` ... (a warning names the line); rules keep their index."""
+        taken = {t.name for t in terms}
+        seen: set[str] = set()
+        for i, t in enumerate(terms):
+            if t.name in seen:
+                k = 2
+                while f"{t.name}_{k}" in taken:
+                    k += 1
+                new = f"{t.name}_{k}"
+                taken.add(new)
+                warn(f"membership function '{t.name}' of '{vname}' is named again: imported as "
+                     f"'{new}' (rules address it by its index, MF{i + 1})", mfs[i].span())
+                terms[i] = ir.Term(new, t.kind, t.params, t.height, t.expr, t.span)
+            seen.add(terms[i].name)
+        return tuple(terms)
 
     @staticmethod
     def _flag(line: Line | None, default: bool) -> bool:
@@ -278,6 +308,10 @@ class _Reader:
             return ir.Term(name, "function", (), 1.0, expr, span)
         values = [number(p, Span(self.file, line.line, pcol), f"term '{name}'")
                   for p in raw.replace(",", " ").split()]
+        if self.octave and key not in ("linear",):
+            why = constraint_violated(key, values)
+            if why is not None:
+                raise FzError(why, span, hint="Octave's evalfis refuses this file")
         if key in MATLAB_TERMS:
             kind, perm = MATLAB_TERMS[key]
         elif key in ("constant", "linear"):
@@ -353,6 +387,8 @@ class _Reader:
             raise FzError(f"output '{vname}': a MATLAB {self.type} system cannot have "
                           f"{'constant/linear' if sugeno else 'membership function'} terms",
                           sec.head)
+        if self.octave:
+            return self._octave_defuzzifier(vname, sugeno, method, where)
         if sugeno or method not in INTEGRAL_DEFUZZIFIERS:
             if method in INTEGRAL_DEFUZZIFIERS:
                 method = "weighted_average"  # hybrid files give one method for all outputs
@@ -364,6 +400,25 @@ class _Reader:
         aggregation = self._method("AggMethod", SNORMS, NORM_ALIASES, "maximum")
         return (ir.Defuzzifier(method, MATLAB_RESOLUTION, MATLAB_GRID, span=where),
                 aggregation)
+
+    def _octave_defuzzifier(self, vname: str, sugeno: bool, method: str, where: Span
+                            ) -> tuple[ir.Defuzzifier, str | None]:
+        aggregation = self._method("AggMethod", SNORMS, NORM_ALIASES, "maximum")
+        if sugeno:
+            if method not in ("weighted_average", "weighted_sum"):
+                raise FzError(f"output '{vname}': Octave applies '{method}' to the list of rule "
+                              "outputs of a Sugeno system, which has no IR form", where,
+                              hint="use wtaver or wtsum")
+            # Octave joins rules of equal output value with AggMethod (the IR: by term)
+            return ir.Defuzzifier(method, span=where), aggregation
+        if method == "bisector":
+            raise FzError(f"output '{vname}': Octave's bisector (fuzzy-logic-toolkit 0.4.6) "
+                          "returns the index of a sample point, not a point of the range", where,
+                          hint="use centroid, mom, som or lom")
+        if method not in INTEGRAL_DEFUZZIFIERS:
+            raise FzError(f"'{method}' needs constant/linear output terms", where)
+        grid = "trapezoid" if method == "centroid" else "linspace"  # centroid by trapz
+        return ir.Defuzzifier(method, MATLAB_RESOLUTION, grid, span=where), aggregation
 
     @staticmethod
     def _absolute_maximum(method: str, vname: str, lo: float, hi: float, where: Span) -> str:
@@ -400,11 +455,17 @@ class _Reader:
                     groups[-1] = (line.value, line.span(), [])
                 continue
             groups[-1][2].append(self._rule(line))
+        self.n_file_rules = sum(len(rs) for _, _, rs in groups)
+        activation = ir.Activation("general")
+        if self.octave:
+            # evalfis skips a rule whose firing strength is 0 (a negated consequent would count)
+            activation = ir.Activation("threshold", (0.0,), ">")
+            groups = [(n, sp, _split_hedged(rs)) for n, sp, rs in groups]
         blocks = []
         for name, span, rules in groups:
             bname = identifier(name, span, "rule block") if name else ""
             blocks.append(ir.RuleBlock(bname, tuple(rules), conj, disj, imp,
-                                       ir.Activation("general"), span=span))
+                                       activation, span=span))
         return [b for b in blocks if b.items or len(blocks) == 1]
 
     def _rule(self, line: Line) -> ir.Rule:
@@ -429,7 +490,13 @@ class _Reader:
         props = [p for v, code in zip(self.inputs, ins, strict=True)
                  if (p := self._proposition(v, code, span)) is not None]
         cons = tuple(p for v, code in zip(self.outputs, outs, strict=True)
-                     if (p := self._proposition(v, code, span)) is not None)
+                     if (p := self._proposition(v, code, span, consequent=True)) is not None)
+        if self.octave and len(props) > 2:
+            norm = self.sysd.get("AndMethod" if conn == 1.0 else "OrMethod")
+            if norm is not None and unquote(norm) in ("drastic_product", "drastic_sum"):
+                raise FzError(f"Octave's {unquote(norm)} of {len(props)} antecedents is not the "
+                              "binary norm applied in turn (no IR form)", span,
+                              hint="at most two antecedents with drastic norms")
         if not props:
             raise FzError("rule has no antecedent (every input code is 0)", span,
                           hint="a .fis rule must test at least one input")
@@ -444,10 +511,12 @@ class _Reader:
         return ir.Rule(antecedent, cons, weight, True, span)
 
     def _proposition(self, var: ir.InputVariable | ir.OutputVariable, code_text: str,
-                     span: Span) -> ir.Proposition | None:
+                     span: Span, consequent: bool = False) -> ir.Proposition | None:
         code = number(code_text, span, "rule code")
         if code == 0.0:
             return None
+        if self.octave:
+            return self._octave_proposition(var, code, code_text, span, consequent)
         magnitude = abs(code)
         index = math.floor(magnitude + 1e-9)
         frac = magnitude - index
@@ -465,8 +534,8 @@ class _Reader:
             raise FzError(
                 f"rule code {code_text} for '{var.name}': the hedge fraction has no IR hedge in "
                 "the MATLAB/Octave dialect", span,
-                hint="Octave's .05 (mu^0.5), .2 (mu^2) and .4 (mu^4) are read; .3 (mu^3) is not "
-                     "fuzzylite's 'extremely'")
+                hint="read it with dialect 'octave' (Octave's mu ** (10 x fraction) hedges); "
+                     "MATLAB itself has no hedges, and .3 (mu^3) is not fuzzylite's 'extremely'")
         negated = ("not",) if code < 0 else ()
         if hedges == ("any",):
             return ir.Proposition(var.name, None, negated + hedges, span)
@@ -474,3 +543,63 @@ class _Reader:
             raise FzError(f"rule code {code_text}: '{var.name}' has {len(var.terms)} term(s)",
                           span)
         return ir.Proposition(var.name, var.terms[index - 1].name, negated + hedges, span)
+
+    def _octave_proposition(self, var: ir.InputVariable | ir.OutputVariable, code: float,
+                            code_text: str, span: Span, consequent: bool
+                            ) -> ir.Proposition | None:
+        # get_mf_index_and_hedge.m: index fix(|code|), exponent round(100 * fraction) / 10
+        magnitude = abs(code)
+        index = math.trunc(magnitude)
+        if index == 0:
+            return None  # Octave ignores the fraction of a 0 code
+        tenths = round(100 * (magnitude - index))
+        negated = ("not",) if code < 0 else ()
+        sugeno = isinstance(var, ir.OutputVariable) and var.defuzzifier is not None and \
+            var.defuzzifier.kind in ("weighted_average", "weighted_sum")
+        if consequent and not sugeno and (tenths not in (0, 10) or negated):
+            raise FzError(
+                f"rule code {code_text} for '{var.name}': Octave applies a Mamdani consequent's "
+                "hedge or 'not' to the output membership function, the IR to the rule's degree",
+                span, hint="use the hedge on the inputs, or define the hedged output term")
+        hedges = _octave_hedge(tenths, root=consequent)
+        if not 1 <= index <= len(var.terms):
+            raise FzError(f"rule code {code_text}: '{var.name}' has {len(var.terms)} term(s)",
+                          span)
+        term = var.terms[index - 1]
+        if consequent and sugeno:
+            # Octave joins rules of equal output value, the IR rules of the same term: point
+            # every rule at the first term of the same parameters
+            term = next(t for t in var.terms if (t.kind, t.params) == (term.kind, term.params))
+        return ir.Proposition(var.name, term.name, negated + hedges, span)
+
+
+def _octave_hedge(tenths: int, root: bool) -> tuple[str, ...]:
+    """The IR hedges of Octave's exponent ``tenths / 10`` on a membership (``mu ** h``), or
+    with ``root`` on a Sugeno firing strength (``w ** (1 / h)``)."""
+    if tenths in (0, 10):
+        return ()
+    named = {5: ("very",), 20: ("somewhat",), 40: ("somewhat", "somewhat")} if root else \
+        {5: ("somewhat",), 20: ("very",), 40: ("very", "very")}
+    if tenths in named:
+        return named[tenths]
+    return (power_hedge_name("root" if root else "pow", tenths),)
+
+
+def _octave_default(kind: str, lo: float, hi: float) -> float:
+    """What Octave's defuzz gives when nothing fired: NaN (0/0) for the centroid and weighted
+    methods; som/lom/mom treat every sample as a maximum."""
+    return {"smallest_of_maximum": lo, "largest_of_maximum": hi,
+            "mean_of_maximum": (lo + hi) / 2.0}.get(kind, math.nan)
+
+
+def _split_hedged(rules: list[ir.Rule]) -> list[ir.Rule]:
+    """One rule per consequent where consequents are hedged: Octave hedges each output's copy
+    of the firing strength; the IR passes a hedged degree on to the next consequent."""
+    out: list[ir.Rule] = []
+    for r in rules:
+        if len(r.consequents) > 1 and any(c.hedges for c in r.consequents):
+            out += [ir.Rule(r.antecedent, (c,), r.weight, r.enabled, r.span)
+                    for c in r.consequents]
+        else:
+            out.append(r)
+    return out

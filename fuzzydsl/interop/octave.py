@@ -80,7 +80,7 @@ def evalfis_batch(cases: Sequence[tuple[str, np.ndarray]], timeout: float = 600.
         subprocess.run(["octave", "--no-gui", "--quiet", "--norc", "run.m"], cwd=d,
                        capture_output=True, text=True, timeout=timeout)
         results = []
-        for i, (_, X) in enumerate(cases, start=1):
+        for i in range(1, len(cases) + 1):
             out, err = d / f"case{i}.out", d / f"case{i}.err"
             if out.exists():
                 rows = [[float(w) for w in line.split()]

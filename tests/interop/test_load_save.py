@@ -42,7 +42,7 @@ def test_resolution_and_grid_override_only_integral_defuzzifiers() -> None:
 
 
 @pytest.mark.parametrize(("resolution", "grid"), [(0, None), (-5, None), (2.5, None),
-                                                   (None, "trapezoid")])
+                                                   (None, "simpson")])
 def test_bad_override_is_an_error(resolution: object, grid: str | None) -> None:
     with pytest.raises(FzError):
         fuzzydsl.load(TIPPER, resolution=resolution, grid=grid)  # type: ignore[arg-type]
