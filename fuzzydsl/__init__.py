@@ -35,14 +35,17 @@ def to_text(system: System) -> str:
     return _to_text(system)
 
 
-def load(path: str, resolution: int | None = None, grid: str | None = None) -> System:
+def load(path: str, resolution: int | None = None, grid: str | None = None,
+         dialect: str | None = None) -> System:
     """Read a system from a file, by extension: ``.fz``, ``.fll``, ``.fis``, ``.fcl``, ``.json``.
 
     ``resolution``/``grid`` override the integration of formats that do not carry it.
+    ``dialect`` (``.fis`` only): ``"matlab"`` (the default), ``"octave"`` (Octave's
+    fuzzy-logic-toolkit) or ``"fuzzylite"`` semantics.
     """
     from fuzzydsl.interop import load as _load
 
-    return _load(path, resolution=resolution, grid=grid)
+    return _load(path, resolution=resolution, grid=grid, dialect=dialect)
 
 
 def save(system: System, path: str) -> None:

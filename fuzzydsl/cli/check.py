@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError
 
 
@@ -21,15 +22,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("-q", "--quiet", action="store_true", help="print errors only")
+    add_dialect_option(p)
     p.set_defaults(func=run)
 
 
-def check_file(path: str) -> FzError | None:
+def check_file(path: str, dialect: str | None = None) -> FzError | None:
     """The error of one file, or None when it reads and validates."""
     import fuzzydsl
 
     try:
-        fuzzydsl.load(path)
+        fuzzydsl.load(path, dialect=dialect)
     except FzError as err:
         return err
     return None
@@ -39,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     """Check every file; keep going after a bad one so all errors are shown."""
     status = 0
     for path in args.files:
-        err = check_file(path)
+        err = check_file(path, getattr(args, "dialect", None))
         if err is not None:
             print(err.render(), file=sys.stderr)
             status = 1

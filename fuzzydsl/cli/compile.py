@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError
 
 
@@ -35,6 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "that cost exp/pow per point), always, never (smallest flash)")
     p.add_argument("-o", "--output", default=None, metavar="OUT.h",
                    help="where to write the header (default: standard output)")
+    add_dialect_option(p)
     p.set_defaults(func=run)
 
 
@@ -43,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     import fuzzydsl
     from fuzzydsl.backends.c import render_header
 
-    system = fuzzydsl.load(args.file)
+    system = fuzzydsl.load(args.file, dialect=args.dialect)
     text = render_header(system, real=args.real, prefix=args.prefix, tables=args.tables)
     if args.output is None or args.output == "-":
         sys.stdout.write(text)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.cli.eval import add_integration_options
 
 
@@ -25,6 +26,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("source", metavar="IN", help="system to read")
     p.add_argument("target", metavar="OUT", help="file to write (format from its extension)")
     add_integration_options(p)
+    add_dialect_option(p)
     p.set_defaults(func=run)
 
 
@@ -34,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from fuzzydsl.interop import format_for
 
     format_for(args.target)  # unknown output extension: fail before reading anything
-    system = fuzzydsl.load(args.source, resolution=args.resolution, grid=args.grid)
+    system = fuzzydsl.load(args.source, resolution=args.resolution, grid=args.grid,
+                           dialect=args.dialect)
     fuzzydsl.save(system, args.target)
     return 0

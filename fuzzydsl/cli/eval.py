@@ -15,6 +15,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.ir.names import GRIDS
 
@@ -33,6 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--input", "-i", metavar="CSV", help="CSV file of inputs with a header row ('-': stdin)"
     )
     add_integration_options(p)
+    add_dialect_option(p)  # issue 14
     p.set_defaults(func=run)
 
 
@@ -54,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
 
     import fuzzydsl
 
-    system = fuzzydsl.load(args.file, resolution=args.resolution, grid=args.grid)
+    system = fuzzydsl.load(args.file, resolution=args.resolution, grid=args.grid,
+                           dialect=args.dialect)
     names = system.input_names
     if args.input is not None and args.pairs:
         raise FzError("give inputs either as NAME=VALUE pairs or with --input, not both")

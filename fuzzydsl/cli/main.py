@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 from collections.abc import Sequence
 
 from fuzzydsl.errors import FzError
@@ -38,9 +39,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: object = None, line: str | None = None) -> None:
+    """Print an FzWarning as ``FILE:LINE:COL: warning: ...`` (others as Python does)."""
+    from fuzzydsl.errors import FzWarning
+
+    if isinstance(message, FzWarning):
+        print(message.render(), file=sys.stderr)
+    else:
+        _python_show(message, category, filename, lineno, file, line)  # type: ignore[arg-type]
+
+
+_python_show = warnings.showwarning
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    warnings.showwarning = _show_warning  # type: ignore[assignment]
     try:
         return int(args.func(args) or 0)
     except FzError as err:

@@ -93,14 +93,24 @@ def dumps(system: ir.System, ext: str) -> str:
     return _resolve(fmt.writer, fmt, ext, "written")(system)  # type: ignore[no-any-return]
 
 
-def load(path: str | Path, resolution: int | None = None, grid: str | None = None) -> ir.System:
+def load(path: str | Path, resolution: int | None = None, grid: str | None = None,
+         dialect: str | None = None) -> ir.System:
     """Read a system from ``path`` (format by extension), then apply the integration override.
 
-    ``resolution`` (>= 1) and ``grid`` (``midpoint`` or ``linspace``), when given, replace
-    those of every integral defuzzifier (centroid, bisector, smallest/largest/mean of maximum).
+    ``resolution`` (>= 1) and ``grid`` (``midpoint``, ``linspace``, ``trapezoid``), when given,
+    replace those of every integral defuzzifier (centroid, bisector, smallest/largest/mean of
+    maximum). ``dialect`` chooses whose semantics a ``.fis`` file is read with
+    (:data:`fuzzydsl.interop.fis.DIALECTS`: matlab, octave, fuzzylite); other formats have one.
     """
     ext, fmt = format_for(path)
     _check_integration(resolution, grid)
+    if dialect is not None:
+        from fuzzydsl.interop.fis import DIALECTS
+
+        if dialect not in DIALECTS:
+            raise FzError(f"unknown dialect '{dialect}'", hint="one of: " + ", ".join(DIALECTS))
+        if ext != ".fis":
+            raise FzError(f"a dialect applies to .fis files only, not {ext}", Span(str(path)))
     try:
         text = Path(path).read_text(encoding="utf-8-sig")  # tolerate a byte-order mark
     except OSError as err:
@@ -108,7 +118,8 @@ def load(path: str | Path, resolution: int | None = None, grid: str | None = Non
     except UnicodeDecodeError as err:
         raise FzError(f"file is not UTF-8 text ({err.reason})", Span(str(path))) from None
     reader = _resolve(fmt.reader, fmt, ext, "read")
-    system: ir.System = reader(text, str(path))
+    extra = {"dialect": dialect} if dialect is not None else {}
+    system: ir.System = reader(text, str(path), **extra)
     return with_integration(system, resolution, grid)
 
 

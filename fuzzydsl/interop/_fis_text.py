@@ -14,7 +14,8 @@ __all__ = ["Line", "Section", "split_sections", "unquote", "system_values", "det
            "identifier", "number", "integer", "value_range", "SYSTEM_KEYS"]
 
 SYSTEM_KEYS = ("Name", "Type", "Version", "NumInputs", "NumOutputs", "NumRules", "AndMethod",
-               "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod")
+               "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod",
+               "DisableStructuralChecks")  # newer MATLAB writes it; it changes no result
 _SECTION = re.compile(r"\[(System|Input(\d+)|Output(\d+)|Rules)\]\Z")
 _BLOCK_COMMENT = re.compile(r"#\s*RuleBlock\b\s*(?P<name>.*)\Z")
 
@@ -113,7 +114,7 @@ def detect_dialect(sysd: dict[str, Line], mentions_fuzzylite: bool) -> str:
         if v is None:
             raise FzError(f"'Version' is not a number: {sysd['Version'].value}",
                           sysd["Version"].span())
-        if v >= 3.0:  # MATLAB and Octave write 2.0; fuzzylite writes its own version (4..6)
+        if v >= 4.0:  # MATLAB writes 2.0 or 3.0, Octave 1.0/2.0; fuzzylite its own (4..8)
             return "fuzzylite"
     return "matlab"
 

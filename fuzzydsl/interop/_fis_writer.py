@@ -78,6 +78,10 @@ def _name(text: str, node: object) -> str:
 
 
 class _Writer:
+    tnorm_names = _TNORM_NAMES
+    snorm_names = _SNORM_NAMES
+    version = {"matlab": "2.0", "fuzzylite": "6.0", "octave": "2.0"}
+
     def __init__(self, system: ir.System) -> None:
         self.s = system
         self.rules = [(b, r) for b in system.blocks for r in block_rules(b)]
@@ -271,6 +275,12 @@ class _Writer:
             params.append(t.height)
         return f"'{ftype}',[{' '.join(map(_number, params))}]"
 
+    def agg_method(self, agg: str | None) -> str:
+        return agg or "maximum"
+
+    def connection(self, props: list[ir.Proposition], conn: str | None) -> int:
+        return 2 if conn == "or" else 1
+
     def text(self, dialect: str) -> str:
         s = self.s
         out = [f"% {s.name}: written by fuzzydsl ({dialect} dialect of .fis)"]
@@ -285,16 +295,16 @@ class _Writer:
         defuzz = (self.integral[0].defuzzifier.kind if self.integral  # type: ignore[union-attr]
                   else next((o.defuzzifier.kind for o in s.outputs  # type: ignore[union-attr]
                              if o.defuzzifier is not None), "centroid"))
-        agg = self.integral[0].aggregation if self.integral else "maximum"
+        agg = self.integral[0].aggregation if self.integral else None
         out += [
             "", "[System]", f"Name='{_name(s.name, s)}'", f"Type='{fis_type}'",
-            f"Version={'2.0' if dialect == 'matlab' else '6.0'}",
+            f"Version={self.version[dialect]}",
             f"NumInputs={len(s.inputs)}", f"NumOutputs={len(s.outputs)}",
             f"NumRules={len(self.rules)}",
-            f"AndMethod='{_TNORM_NAMES.get(self.conj or 'minimum', self.conj)}'",
-            f"OrMethod='{_SNORM_NAMES.get(self.disj or 'maximum', self.disj)}'",
-            f"ImpMethod='{_TNORM_NAMES.get(self.imp or 'minimum', self.imp)}'",
-            f"AggMethod='{_SNORM_NAMES.get(agg or 'maximum', agg)}'",
+            f"AndMethod='{self.tnorm_names.get(self.conj or 'minimum', self.conj)}'",
+            f"OrMethod='{self.snorm_names.get(self.disj or 'maximum', self.disj)}'",
+            f"ImpMethod='{self.tnorm_names.get(self.imp or 'minimum', self.imp)}'",
+            f"AggMethod='{self.snorm_names.get(self.agg_method(agg), self.agg_method(agg))}'",
             f"DefuzzMethod='{_DEFUZZ_NAMES[defuzz]}'",
         ]
         for kind, variables in (("Input", s.inputs), ("Output", s.outputs)):
@@ -326,17 +336,23 @@ class _Writer:
                 by_out = {p.variable: p for p in rule.consequents}
                 outs = [self.code(by_out.get(v.name), v) for v in s.outputs]
                 out.append(f"{' '.join(ins)}, {' '.join(outs)} ({_number(rule.weight)}) : "
-                           f"{2 if conn == 'or' else 1}")
+                           f"{self.connection(props, conn)}")
         return "\n".join(out) + "\n"
 
 
 def dumps(system: ir.System, dialect: str | None = None) -> str:
     """The system as ``.fis`` text; raises :class:`FzError` for what ``.fis`` cannot express.
 
-    ``dialect``: ``"matlab"``, ``"fuzzylite"``, or None for MATLAB's when the system fits it.
+    ``dialect``: ``"matlab"``, ``"fuzzylite"``, or None for MATLAB's when the system fits it;
+    ``"octave"`` writes for Octave's fuzzy-logic-toolkit (:mod:`._fis_octave`).
     """
+    if dialect == "octave":
+        from fuzzydsl.interop._fis_octave import dumps_octave
+
+        return dumps_octave(system)
     if dialect not in (None, "matlab", "fuzzylite"):
-        raise FzError(f"unknown .fis dialect '{dialect}'", hint="matlab or fuzzylite")
+        raise FzError(f"unknown .fis dialect '{dialect}'",
+                      hint="matlab, octave or fuzzylite")
     w = _Writer(system)
     w.check()
     # the rule codes record hedge problems while writing: render once to collect them

@@ -1,13 +1,18 @@
 """MATLAB Fuzzy Logic Toolbox ``.fis`` files: import into the IR (:func:`loads`) and export
 (:func:`dumps`, in :mod:`fuzzydsl.interop._fis_writer`).
 
-Two dialects are read:
+Three dialects are read (``loads(..., dialect=)``, ``fuzzydsl.load(path, dialect=)``,
+``--dialect`` on the CLI):
 
-* **MATLAB/Octave** (``Version=2.0`` or no version): what ``writefis`` writes, with
-  Octave's hedge fractions in rule codes (``mu ** (10 x fraction)``: ``.05`` somewhat,
-  ``.2`` very, ``.4`` very very; ``.3`` is ``mu^3``, which no IR hedge is, and is refused)
-  and any of the fuzzylite norm names Octave also knows (``einstein_product`` ...).
-* **fuzzylite** (``Version`` >= 3, or a header comment naming fuzzylite): fuzzylite's
+* **matlab** (the default for ``Version`` < 4 or none): what MATLAB's ``writefis`` writes
+  (also ``Type='mamfis'``/``'sugfis'``), with the hedge fractions of rule codes that equal IR
+  hedges (``.05`` somewhat, ``.2`` very, ``.4`` very very; others are refused, pointing at
+  the octave dialect) and any of the fuzzylite norm names Octave also knows;
+* **octave** (never detected, always asked for): GNU Octave's fuzzy-logic-toolkit 0.4.6
+  semantics, each difference stated in the IR (power hedges ``pow_K``/``root_K``, Sugeno
+  aggregation by ``AggMethod``, the ``trapezoid`` grid, ``threshold > 0`` activation ...; see
+  :mod:`fuzzydsl.interop._octave`), and Octave's parameter constraints checked;
+* **fuzzylite** (``Version`` >= 4, or a header comment naming fuzzylite): fuzzylite's
   ``FisExporter`` adds terms (``rampmf cosinemf discretemf spikemf rectmf concavemf binarymf
   function``), norms (``einstein_sum`` ...), ``hybrid``/``tsukamoto`` types, hedges encoded in
   the fraction of rule codes (``.05`` somewhat, ``.2`` very, ``.3`` extremely, ``.4`` very
@@ -36,7 +41,9 @@ https://www.mathworks.com/help/fuzzy/evalfis.html):
 samples, which differs only when the maxima are not contiguous.
 
 Names that are not identifiers are rewritten as fuzzylite does (other characters become
-``_``). Anything else outside the format (unknown keys, custom membership functions, a rule
+``_``). Membership functions of one variable that share a name (valid MATLAB: rules address
+MFs by index) are imported as ``NAME``, ``NAME_2``, ... with an
+:class:`~fuzzydsl.errors.FzWarning` naming the line. Anything else outside the format (unknown keys, custom membership functions, a rule
 with no antecedent ...) raises :class:`~fuzzydsl.errors.FzError` naming the line.
 """
 
@@ -410,6 +417,11 @@ class _Reader:
                               "outputs of a Sugeno system, which has no IR form", where,
                               hint="use wtaver or wtsum")
             # Octave joins rules of equal output value with AggMethod (the IR: by term)
+            if aggregation == "hamacher_sum":
+                line = self.sysd["AggMethod"]
+                warn("Octave joins two Sugeno rule outputs with hamacher_sum(x, y) = (x + y - 2xy)"
+                     " / (1 - xy), which is 0/0 = NaN when both are 1; fuzzydsl gives 1 there",
+                     line.span())
             return ir.Defuzzifier(method, span=where), aggregation
         if method == "bisector":
             raise FzError(f"output '{vname}': Octave's bisector (fuzzy-logic-toolkit 0.4.6) "
@@ -491,12 +503,10 @@ class _Reader:
                  if (p := self._proposition(v, code, span)) is not None]
         cons = tuple(p for v, code in zip(self.outputs, outs, strict=True)
                      if (p := self._proposition(v, code, span, consequent=True)) is not None)
-        if self.octave and len(props) > 2:
-            norm = self.sysd.get("AndMethod" if conn == 1.0 else "OrMethod")
-            if norm is not None and unquote(norm) in ("drastic_product", "drastic_sum"):
-                raise FzError(f"Octave's {unquote(norm)} of {len(props)} antecedents is not the "
-                              "binary norm applied in turn (no IR form)", span,
-                              hint="at most two antecedents with drastic norms")
+        if self.octave and len(props) > 2 and self._octave_drastic(conn):
+            raise FzError(f"Octave's drastic norms of {len(props)} antecedents are not the "
+                          "binary norm applied in turn (no IR form)", span,
+                          hint="at most two antecedents with drastic norms")
         if not props:
             raise FzError("rule has no antecedent (every input code is 0)", span,
                           hint="a .fis rule must test at least one input")
@@ -506,6 +516,12 @@ class _Reader:
             if p.term is None:
                 raise FzError(f"'any' cannot be a consequent (output '{p.variable}')", span)
         antecedent: ir.Antecedent = props[0]
+        if self.octave and len(props) == 1 and self._octave_drastic(conn):
+            # Octave applies the rule's norm to a single antecedent too: drastic_product([mu])
+            # is mu only when mu == 1 (else 0), drastic_sum([mu]) 1 for any mu > 0; the binary
+            # norm of mu with itself is the same
+            joined = ir.And if conn == 1.0 else ir.Or
+            antecedent = joined(props[0], props[0], span)
         for p in props[1:]:
             antecedent = ir.And(antecedent, p, span) if conn == 1.0 else ir.Or(antecedent, p, span)
         return ir.Rule(antecedent, cons, weight, True, span)
@@ -533,7 +549,7 @@ class _Reader:
             # Octave raises mu to 10 x the fraction: .3 is mu^3, not fuzzylite's extremely
             raise FzError(
                 f"rule code {code_text} for '{var.name}': the hedge fraction has no IR hedge in "
-                "the MATLAB/Octave dialect", span,
+                "the MATLAB dialect", span,
                 hint="read it with dialect 'octave' (Octave's mu ** (10 x fraction) hedges); "
                      "MATLAB itself has no hedges, and .3 (mu^3) is not fuzzylite's 'extremely'")
         negated = ("not",) if code < 0 else ()
@@ -543,6 +559,10 @@ class _Reader:
             raise FzError(f"rule code {code_text}: '{var.name}' has {len(var.terms)} term(s)",
                           span)
         return ir.Proposition(var.name, var.terms[index - 1].name, negated + hedges, span)
+
+    def _octave_drastic(self, conn: float) -> bool:
+        norm = self.sysd.get("AndMethod" if conn == 1.0 else "OrMethod")
+        return norm is not None and unquote(norm) in ("drastic_product", "drastic_sum")
 
     def _octave_proposition(self, var: ir.InputVariable | ir.OutputVariable, code: float,
                             code_text: str, span: Span, consequent: bool

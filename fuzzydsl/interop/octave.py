@@ -27,9 +27,15 @@ for i = 1:n
   try
     fis = readfis([base '.fis']);
     x = dlmread([base '.in']);
-    y = evalfis(x, fis);
     f = fopen([base '.out'], 'w');
-    fprintf(f, [repmat('%%.17g ', 1, columns(y)) '\n'], y');
+    for r = 1:rows(x)
+      try
+        y = evalfis(x(r, :), fis);
+        fprintf(f, [repmat('%%.17g ', 1, columns(y)) '\n'], y);
+      catch rowerr
+        fprintf(f, 'error %%s\n', strrep(rowerr.message, "\n", " "));
+      end_try_catch
+    endfor
     fclose(f);
   catch err
     f = fopen([base '.err'], 'w');
@@ -41,14 +47,18 @@ endfor
 
 
 class OctaveResult:
-    """One system's result: ``values`` (rows x outputs) or ``error`` (Octave's message)."""
+    """One system's result: ``values`` (rows x outputs; NaN rows where evalfis failed, with
+    its message in ``row_errors[row]``) or ``error`` (Octave could not read the system)."""
 
-    def __init__(self, values: np.ndarray | None, error: str | None) -> None:
+    def __init__(self, values: np.ndarray | None, error: str | None,
+                 row_errors: dict[int, str] | None = None) -> None:
         self.values = values
         self.error = error
+        self.row_errors = row_errors or {}
 
     def __repr__(self) -> str:
-        return f"OctaveResult(values={self.values!r}, error={self.error!r})"
+        return (f"OctaveResult(values={self.values!r}, error={self.error!r}, "
+                f"row_errors={self.row_errors!r})")
 
 
 def octave_missing() -> str | None:
@@ -83,9 +93,17 @@ def evalfis_batch(cases: Sequence[tuple[str, np.ndarray]], timeout: float = 600.
         for i in range(1, len(cases) + 1):
             out, err = d / f"case{i}.out", d / f"case{i}.err"
             if out.exists():
-                rows = [[float(w) for w in line.split()]
-                        for line in out.read_text().splitlines() if line.strip()]
-                results.append(OctaveResult(np.asarray(rows, float), None))
+                rows, errors = [], {}
+                for k, line in enumerate(l for l in out.read_text().splitlines() if l.strip()):
+                    if line.startswith("error "):
+                        errors[k] = line[6:].strip()
+                        rows.append(None)
+                    else:
+                        rows.append([float(w) for w in line.split()])
+                width = max((len(r) for r in rows if r is not None), default=0)
+                values = np.asarray([r if r is not None else [np.nan] * width for r in rows],
+                                    float).reshape(len(rows), width)
+                results.append(OctaveResult(values, None, errors))
             elif err.exists():
                 results.append(OctaveResult(None, err.read_text().strip()))
             else:
