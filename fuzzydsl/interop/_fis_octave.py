@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 
 from fuzzydsl.errors import warn
-from fuzzydsl.interop._fis_writer import _TO_FIS, _Writer, _refuse
+from fuzzydsl.interop._fis_writer import _TO_FIS, _refuse, _Writer
 from fuzzydsl.interop._octave import constraint_violated
 from fuzzydsl.interop.fis import MATLAB_RESOLUTION
 from fuzzydsl.ir import nodes as ir
@@ -114,9 +114,9 @@ class _OctaveWriter(_Writer):
             expected = math.nan
         same = (math.isnan(expected) and math.isnan(o.default)) or expected == o.default
         if not same:
+            what = "an error for Sugeno" if d.kind.startswith("weighted") else d.kind
             warn(f"output '{o.name}' has default {o.default}; when no rule fires Octave "
-                 f"returns {expected} ({'an error for Sugeno' if d.kind.startswith('weighted') else d.kind})",
-                 o.span)
+                 f"returns {expected} ({what})", o.span)
 
     def _sugeno_aggregation(self) -> str | None:
         """The one aggregation Octave's Sugeno outputs join rules with (None: none needed)."""

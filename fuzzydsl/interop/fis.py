@@ -43,8 +43,9 @@ samples, which differs only when the maxima are not contiguous.
 Names that are not identifiers are rewritten as fuzzylite does (other characters become
 ``_``). Membership functions of one variable that share a name (valid MATLAB: rules address
 MFs by index) are imported as ``NAME``, ``NAME_2``, ... with an
-:class:`~fuzzydsl.errors.FzWarning` naming the line. Anything else outside the format (unknown keys, custom membership functions, a rule
-with no antecedent ...) raises :class:`~fuzzydsl.errors.FzError` naming the line.
+:class:`~fuzzydsl.errors.FzWarning` naming the line. Anything else outside the format (unknown
+keys, custom membership functions, a rule with no antecedent ...) raises
+:class:`~fuzzydsl.errors.FzError` naming the line.
 """
 
 from __future__ import annotations

@@ -94,7 +94,7 @@ def evalfis_batch(cases: Sequence[tuple[str, np.ndarray]], timeout: float = 600.
             out, err = d / f"case{i}.out", d / f"case{i}.err"
             if out.exists():
                 rows, errors = [], {}
-                for k, line in enumerate(l for l in out.read_text().splitlines() if l.strip()):
+                for k, line in enumerate(x for x in out.read_text().splitlines() if x.strip()):
                     if line.startswith("error "):
                         errors[k] = line[6:].strip()
                         rows.append(None)
