@@ -47,7 +47,7 @@ import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from fuzzydsl.errors import FzError, Span
+from fuzzydsl.errors import FzError, Span, warn
 from fuzzydsl.interop._fcl_syntax import (
     DUAL_NORMS,
     Statement,
@@ -259,8 +259,18 @@ class _Reader:
         kw = st.keyword
         if kw == "TERM":
             term = self._term(var, st)
-            if any(t.name == term.name for t in var.terms):
-                raise FzError(f"term '{term.name}' defined twice in '{var.name}'", st.span())
+            for i, t in enumerate(var.terms):
+                if t.name == term.name:
+                    # fuzzylite keeps both; its rules reach the last one, so the earlier is
+                    # renamed (as the FLL reader does)
+                    taken = {x.name for x in var.terms} | {term.name}
+                    k = 1
+                    while f"{t.name}_{k}" in taken:
+                        k += 1
+                    var.terms[i] = replace(t, name=f"{t.name}_{k}")
+                    warn(f"term '{term.name}' defined again in '{var.name}': the earlier one is "
+                         f"imported as '{t.name}_{k}' (rules name the last, as in fuzzylite)",
+                         st.span())
             var.terms.append(term)
         elif kw == "RANGE":
             value = self._after(st, ":=")
