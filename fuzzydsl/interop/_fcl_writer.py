@@ -30,7 +30,7 @@ from fuzzydsl.interop._formula_text import formula_text
 from fuzzydsl.interop.fcl import FCL_GRID, FCL_METHODS, FCL_RESOLUTION, FCL_SNORMS, FCL_TNORMS
 from fuzzydsl.interop.fll_writer import fll_class
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.names import DEFAULT_RESOLUTION, INTEGRAL_DEFUZZIFIERS
+from fuzzydsl.ir.names import DEFAULT_RESOLUTION, INTEGRAL_DEFUZZIFIERS, power_hedge
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics.kinds import infer_weighting
 
@@ -134,6 +134,10 @@ def _antecedent(node: ir.Antecedent) -> str:
 
 
 def _proposition(p: ir.Proposition) -> str:
+    for h in p.hedges:
+        if power_hedge(h) is not None:
+            raise _refuse(f"hedge {h} on '{p.variable}' (Octave's power) has no FCL form", p,
+                          hint="write .fis for Octave (dialect octave), .fz or .json")
     return " ".join([p.variable, "is", *p.hedges, *([p.term] if p.term is not None else [])])
 
 

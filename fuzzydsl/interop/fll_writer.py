@@ -28,7 +28,7 @@ from fuzzydsl.interop._formula_text import number as formula_number
 from fuzzydsl.interop._formula_text import positional
 from fuzzydsl.interop.fll_parse import FLL_FUNCTIONS
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.names import CONSTANTS, DEFAULT_RESOLUTION, INTEGRAL_DEFUZZIFIERS
+from fuzzydsl.ir.names import CONSTANTS, DEFAULT_RESOLUTION, INTEGRAL_DEFUZZIFIERS, power_hedge
 from fuzzydsl.passes.defaults import explicit
 from fuzzydsl.passes.tables import block_rules
 
@@ -160,8 +160,10 @@ def _linspace_as_midpoint(v: ir.OutputVariable) -> ir.OutputVariable | None:
     else in fuzzylite but ``lock-range``, which then can only differ for a default outside
     ``[min, max]`` (refused)."""
     d = v.defuzzifier
-    if d is None or d.kind not in INTEGRAL_DEFUZZIFIERS or d.grid != "linspace":
+    if d is None or d.kind not in INTEGRAL_DEFUZZIFIERS:
         return None
+    if d.grid != "linspace" and not (d.grid == "trapezoid" and d.kind != "centroid"):
+        return None  # (the maxima on the trapezoid grid are those of linspace)
     res = d.resolution if d.resolution is not None else DEFAULT_RESOLUTION
     if v.lock_range and math.isfinite(v.default) and not v.minimum <= v.default <= v.maximum:
         raise _refuse(
@@ -255,6 +257,10 @@ def _antecedent(node: ir.Antecedent) -> str:
 
 
 def _proposition(p: ir.Proposition) -> str:
+    for h in p.hedges:
+        if power_hedge(h) is not None:
+            raise _refuse(f"hedge {h} on '{p.variable}' (Octave's power) has no fuzzylite form", p,
+                          hint="write .fis for Octave (dialect octave), .fz or .json")
     words = [p.variable, "is", *p.hedges]
     if p.term is not None:
         words.append(p.term)

@@ -238,3 +238,48 @@ END_FUNCTION_BLOCK
         s = fcl.loads(text, "d.fcl")
     assert any(isinstance(w.message, FzWarning) for w in record)
     assert [(t.name, t.params) for t in s.outputs[0].terms] == [("k_1", (1.0,)), ("k", (4.0,))]
+
+
+def test_octave_systems_agree_across_backends_and_refuse_where_they_cannot_go() -> None:
+    """Random Octave systems read with dialect octave: NumPy = reference semantics; the C
+    backend gives the same or refuses the trapezoid centroid with its reason; FLL/FCL exports
+    refuse power hedges with theirs."""
+    import sys
+
+    from fuzzydsl.interop import fll
+    from fuzzydsl.semantics.reference import evaluate as reference
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from octave_systems import random_fis, random_inputs
+
+    rng = np.random.default_rng(5)
+    c_checked = 0
+    for i in range(12):
+        text, ranges = random_fis(rng, f"r{i}")
+        s = fis.loads(text, "r.fis", dialect="octave")
+        X = random_inputs(rng, ranges, 6)
+        want = np.asarray(reference(s, X), float)
+        got = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), float)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-9 * 30, equal_nan=True)
+        powers = any(h.startswith(("pow_", "root_")) for b in s.blocks for r in b.items
+                     for p in (*_props(r.antecedent), *r.consequents) for h in p.hedges)
+        if powers:
+            with pytest.raises(FzError, match="cannot export to FLL"):
+                fll.dumps(s)
+        if i < 4:
+            trapz = any(o.defuzzifier is not None and o.defuzzifier.grid == "trapezoid"
+                        for o in s.outputs)
+            if trapz:
+                with pytest.raises(FzError, match="trapezoidal-rule centroid"):
+                    fuzzydsl.compile(s, target="c")
+            else:
+                c = np.asarray(fuzzydsl.compile(s, target="c").evaluate(X), float)
+                np.testing.assert_allclose(c, want, rtol=0, atol=1e-9 * 30, equal_nan=True)
+                c_checked += 1
+    assert c_checked >= 1
+
+
+def _props(a: ir.Antecedent) -> list[ir.Proposition]:
+    if isinstance(a, ir.Proposition):
+        return [a]
+    return _props(a.left) + _props(a.right)
