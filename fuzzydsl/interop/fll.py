@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from fuzzydsl.errors import FzError, Span
+from fuzzydsl.errors import FzError, Span, warn
 from fuzzydsl.interop import validated
 from fuzzydsl.interop.fll_parse import Token, parse_formula, parse_number, parse_rule
 from fuzzydsl.interop.fll_writer import dumps, fll_class
@@ -229,7 +229,8 @@ def _input(section: _Section) -> ir.InputVariable:
 
 def _terms(section: _Section) -> tuple[ir.Term, ...]:
     """The section's terms, earlier duplicates of a name renamed (see the module docstring)."""
-    terms = [_term(x) for x in section.lines if x.key == "term"]
+    lines = [x for x in section.lines if x.key == "term"]
+    terms = [_term(x) for x in lines]
     taken = {t.name for t in terms}
     last = {t.name: i for i, t in enumerate(terms)}
     for i, t in enumerate(terms):
@@ -239,6 +240,8 @@ def _terms(section: _Section) -> tuple[ir.Term, ...]:
                 k += 1
             taken.add(f"{t.name}_{k}")
             terms[i] = replace(t, name=f"{t.name}_{k}")
+            warn(f"term '{t.name}' is defined again later: this one is imported as "
+                 f"'{t.name}_{k}' (fuzzylite's rules name the last)", lines[i].span())
     return tuple(terms)
 
 

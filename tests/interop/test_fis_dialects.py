@@ -283,3 +283,14 @@ def _props(a: ir.Antecedent) -> list[ir.Proposition]:
     if isinstance(a, ir.Proposition):
         return [a]
     return _props(a.left) + _props(a.right)
+
+
+def test_fll_duplicate_terms_warn_naming_the_line() -> None:
+    import fuzzylite as fl
+
+    path = Path(fl.__file__).resolve().parent / "examples/takagi_sugeno/matlab/juggler.fll"
+    with pytest.warns(FzWarning, match="out1mf") as record:
+        fuzzydsl.load(path)
+    message = record[0].message
+    assert isinstance(message, FzWarning) and message.span is not None
+    assert "out1mf" in path.read_text().splitlines()[message.span.line - 1]

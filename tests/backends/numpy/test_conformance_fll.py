@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +38,7 @@ from fld_data import (  # noqa: E402
 )
 
 import fuzzydsl  # noqa: E402
+from fuzzydsl.errors import FzWarning  # noqa: E402
 from fuzzydsl.passes.compat import fuzzylite6_activation  # noqa: E402
 from fuzzydsl.semantics.reference import ReferenceEvaluator  # noqa: E402
 
@@ -54,7 +56,9 @@ ALL = package_files() + shared_files()
 
 
 def _data(path: Path) -> tuple[fuzzydsl.ir.System, np.ndarray, np.ndarray]:
-    system = fuzzydsl.load(str(path))
+    with warnings.catch_warnings():  # juggler.fll's duplicate term names are warned about
+        warnings.simplefilter("ignore", FzWarning)
+        system = fuzzydsl.load(str(path))
     _, data = read_fld(path.with_suffix(".fld"))
     n_in = len(system.inputs)
     assert data.shape[1] == n_in + len(system.outputs), "fld columns: inputs then outputs"
@@ -129,7 +133,7 @@ def _random_rows(system: fuzzydsl.ir.System, n: int, seed: int) -> np.ndarray:
 @pytest.mark.filterwarnings("error")
 @pytest.mark.parametrize("path", ALL, ids=_id)
 def test_live_pyfuzzylite_on_random_inputs(path: Path) -> None:
-    system = fuzzydsl.load(str(path))
+    system, _, _ = _data(path)
     X = _random_rows(system, 200, seed=len(str(path)))
     ours = fuzzydsl.compile(system).evaluate(X)
     theirs = pyfuzzylite_rows(path, X)
