@@ -153,19 +153,14 @@ class _OctaveWriter(_Writer):
 
     # activation: general or threshold > 0 (Octave skips rules of strength 0)
     def _operators(self) -> None:
-        blocks = self.s.blocks
-        saved = [b.activation for b in blocks]
-        for b in blocks:
+        for b in self.s.blocks:
             a = b.activation
             if a is not None and not (a.kind == "general" or (
                     a.kind == "threshold" and a.comparison == ">" and a.params == (0.0,))):
                 raise _refuse(f"rule block '{b.name}' uses activation {a.kind}; Octave fires "
                               "every rule of strength > 0", b)
-        object.__setattr__(self, "s", _general(self.s))
-        try:
-            super()._operators()
-        finally:
-            del saved
+        self.s = _general(self.s)  # the common checks then see MATLAB's general activation
+        super()._operators()
 
     def _flatten(self, rule: ir.Rule) -> tuple[list[ir.Proposition], str | None]:
         a = rule.antecedent

@@ -120,7 +120,10 @@ def _compare(case: Case) -> tuple[float, int]:
     assert case.ours is not None
     ours = np.asarray(fuzzydsl.compile(case.ours, target="numpy").evaluate(case.X), float)
     theirs = case.result.values
-    assert theirs is not None and theirs.shape == ours.shape, (case.name, theirs, ours)
+    assert theirs is not None
+    if theirs.shape[1] == 0 and len(case.result.row_errors) == len(ours):
+        theirs = np.full(ours.shape, np.nan)  # evalfis failed on every row
+    assert theirs.shape == ours.shape, (case.name, theirs, ours)
     failed = sorted(case.result.row_errors)
     assert np.isnan(ours[failed]).all(), (case.name, case.result.row_errors, ours[failed])
     ok = np.ones(len(ours), bool)
@@ -135,15 +138,33 @@ def _compare(case: Case) -> tuple[float, int]:
     return worst, len(failed)
 
 
+def _check_all(cases: list[Case], label: str) -> None:
+    """Every case within TOL; prints the measured figures (``-s``)."""
+    worst_all, failed_rows, bad = 0.0, 0, []
+    for case in cases:
+        try:
+            worst, failed = _compare(case)
+        except AssertionError as err:
+            bad.append(f"{case.name}: {err}")
+            continue
+        worst_all, failed_rows = max(worst_all, worst), failed_rows + failed
+        if worst > TOL:
+            bad.append(f"{case.name}: {worst}\n{case.text}")
+    print(f"\n{label}: {len(cases)} systems, {sum(len(c.X) for c in cases)} rows, worst "
+          f"|ours - evalfis| / range = {worst_all:.3g}, {failed_rows} rows where evalfis "
+          f"errors (ours NaN there), {len(bad)} mismatching")
+    assert not bad, bad
+
+
 def test_octave_ships_six_examples() -> None:
     assert len(EXAMPLES) == 6, EXAMPLES
 
 
 def test_octave_examples_match_evalfis(oracle: dict[str, list[Case]]) -> None:
-    for case in oracle["examples"]:
-        worst, failed = _compare(case)
-        assert failed == 0, case.name
-        assert worst <= TOL, (case.name, worst)
+    cases = oracle["examples"]
+    assert not [c.error for c in cases if c.error]
+    assert not [c.name for c in cases if c.result is not None and c.result.row_errors]
+    _check_all(cases, "Octave's shipped examples")
 
 
 def test_random_octave_systems_match_evalfis(oracle: dict[str, list[Case]]) -> None:
@@ -151,18 +172,14 @@ def test_random_octave_systems_match_evalfis(oracle: dict[str, list[Case]]) -> N
     assert len(cases) == N_RANDOM
     refused = [c.error for c in cases if c.error]
     assert not refused, refused
-    for case in cases:
-        worst, _ = _compare(case)
-        assert worst <= TOL, (case.name, worst, case.text)
+    _check_all(cases, "random Octave systems")
 
 
 def test_exported_fis_evaluates_the_same_in_octave(oracle: dict[str, list[Case]]) -> None:
     cases = oracle["exported"]
     refused = [c.error for c in cases if c.error]
     assert not refused, refused
-    for case in cases:
-        worst, _ = _compare(case)
-        assert worst <= TOL, (case.name, worst, case.text)
+    _check_all(cases, "exported .fis in Octave")
 
 
 def test_repository_fz_exported_for_octave_match_or_are_refused_with_a_reason(
@@ -172,10 +189,10 @@ def test_repository_fz_exported_for_octave_match_or_are_refused_with_a_reason(
     for case in cases:
         if case.error is not None:
             assert "cannot write .fis" in case.error  # a reason, naming the constraint
-            continue
-        worst, _ = _compare(case)
-        assert worst <= TOL, (case.name, worst)
+    _check_all([c for c in cases if c.error is None], "repository .fz exported for Octave")
     assert any(c.error is None for c in cases)
+    print("\n" + "\n".join(f"{c.name}: {c.error or 'exported, evaluated by Octave'}"
+                            for c in cases))
 
 
 @pytest.mark.slow
@@ -188,6 +205,4 @@ def test_many_random_octave_systems_match_evalfis() -> None:
     for c, r in zip(cases, evalfis_batch([(c.text, c.X) for c in cases], timeout=3600),
                     strict=True):
         c.result = r
-    for case in cases:
-        worst, _ = _compare(case)
-        assert worst <= TOL, (case.name, worst, case.text)
+    _check_all(cases, "many random Octave systems")
