@@ -26,6 +26,8 @@ class FzError(Exception):
     The CLI turns it into exit code 1 and never shows a traceback.
     """
 
+    severity = "error"
+
     def __init__(
         self,
         message: str,
@@ -41,7 +43,7 @@ class FzError(Exception):
 
     def render(self) -> str:
         where = f"{self.span}: " if self.span is not None else ""
-        text = f"{where}error: {self.message}"
+        text = f"{where}{self.severity}: {self.message}"
         if self.context:
             text += "\n" + self.context.rstrip("\n")
         if self.hint:
@@ -50,6 +52,15 @@ class FzError(Exception):
 
     def __str__(self) -> str:
         return self.render()
+
+
+class FzWarning(FzError, UserWarning):
+    """A diagnostic that does not stop a file from loading (``FILE:LINE:COL: warning: ...``):
+    something legal that is most likely not what was meant. Also a Python warning category:
+    readers that accept input with a change (a renamed duplicate MF) issue it with
+    :func:`warn`."""
+
+    severity = "warning"
 
 
 class FzErrors(FzError):
@@ -64,29 +75,9 @@ class FzErrors(FzError):
         return "\n".join(e.render() for e in self.errors)
 
 
-class FzWarning(UserWarning):
-    """A user-facing warning: the input was accepted with a change the user should know about
-    (e.g. a renamed duplicate). Rendered as ``FILE:LINE:COL: warning: message``."""
-
-    def __init__(self, message: str, span: Span | None = None, hint: str | None = None) -> None:
-        super().__init__(message)
-        self.message = message
-        self.span = span
-        self.hint = hint
-
-    def render(self) -> str:
-        where = f"{self.span}: " if self.span is not None else ""
-        text = f"{where}warning: {self.message}"
-        if self.hint:
-            text += f"\n  hint: {self.hint}"
-        return text
-
-    def __str__(self) -> str:
-        return self.render()
-
-
 def warn(message: str, span: Span | None = None, hint: str | None = None) -> None:
-    """Issue an :class:`FzWarning` (the CLI prints it as ``FILE:LINE:COL: warning: ...``)."""
+    """Issue an :class:`FzWarning` as a Python warning (the CLI prints it as
+    ``FILE:LINE:COL: warning: ...``)."""
     import warnings
 
     warnings.warn(FzWarning(message, span, hint), stacklevel=2)

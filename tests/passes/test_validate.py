@@ -257,8 +257,9 @@ def test_bad_rules(rule: str, message: str) -> None:
 
 def test_hint_for_a_missing_and() -> None:
     (err,) = errors(GOOD.replace("if x is hi or y is lo", "if x is hi y is lo"))
-    assert err.message == "'is' in the middle of a proposition on 'x'"
-    assert err.hint == "is an 'and', 'or' or 'then' missing?"
+    assert err.message == "missing 'and', 'or' or 'then' before 'y' in the proposition on 'x'"
+    assert err.hint == ("'is' in the middle of a proposition; "
+                        "a proposition is 'VAR is [not] [HEDGE ...] TERM'")
 
 
 def test_antecedents_may_read_outputs_for_chained_systems() -> None:
@@ -301,7 +302,7 @@ def test_good_table() -> None:
     ("x | y => z\nlo => a", "table row 1 has 1 => 1 cells, the header 2 => 1"),
     ("x | y => z\n/ | / => a", "table row 1 needs at least one input and one output cell"),
     ("e | y => z\nlo | hi => a",
-     "column 'e' is not a variable, so its cells must name their variable (e.g. 'e_x lo')"),
+     "column 'e' is not a declared input variable, and its cell does not name one"),
     ("x | y => z\nlo | hii => a", "unknown term 'hii' in variable 'y'"),
     ("x | y => out\nlo | hi => x lo", "'x' is an input: a consequent must be an output variable"),
     ("lab | y => z\nq lo | hi => a", "unknown variable 'q'"),
