@@ -18,17 +18,37 @@ from fuzzydsl.errors import FzError, FzErrors, Span
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.lang.printer import Anchors
 from fuzzydsl.lang.syntax_errors import source_context, syntax_error
+from fuzzydsl.lang.table_errors import table_syntax_error
 from fuzzydsl.lang.transformer import FzTransformer
 
 
-class _AlwaysName(PostLex):
-    """Keeps NAME in every lexer state. Without it, where the grammar expects only keywords
-    the contextual lexer would read ``inputs`` as the keyword ``input`` followed by ``s``."""
+class _PostLex(PostLex):
+    """Keeps NAME in every lexer state (without it, where the grammar expects only keywords
+    the contextual lexer would read ``inputs`` as the keyword ``input`` followed by ``s``),
+    and line breaks: they reach the parser only inside ``table { ... }``, once per run of
+    blank or comment lines, never right after the opening brace."""
 
-    always_accept = ("NAME",)
+    always_accept = ("NAME", "_NL")
 
     def process(self, stream: Iterator[Token]) -> Iterator[Token]:
-        return stream
+        in_table = False
+        after_table = False  # the previous token was the keyword `table`
+        skip_nl = True  # at the start of a table body or after a line break
+        for tok in stream:
+            kind = tok.type
+            if kind == "_NL":
+                if in_table and not skip_nl:
+                    skip_nl = True
+                    yield tok
+                continue
+            if in_table:
+                if kind == "RBRACE":
+                    in_table = False
+                skip_nl = False
+            elif after_table and kind == "LBRACE":
+                in_table = skip_nl = True
+            after_table = kind == "TABLE"
+            yield tok
 
 
 # NUL and lone surrogates (which no UTF-8 file can hold) are refused up front.
@@ -65,7 +85,7 @@ def grammar() -> Lark:
         lexer="contextual",
         propagate_positions=True,
         maybe_placeholders=True,
-        postlex=_AlwaysName(),
+        postlex=_PostLex(),
     )
 
 
@@ -74,7 +94,8 @@ def parse_tree(text: str, filename: str = "<string>") -> Tree:
     try:
         return grammar().parse(text)
     except UnexpectedInput as err:
-        raise syntax_error(err, text, filename) from None
+        raise (table_syntax_error(err, text, filename)
+               or syntax_error(err, text, filename)) from None
     except RecursionError:
         raise FzError("input nested too deeply", Span(filename)) from None
     except LarkError as err:  # pragma: no cover - any other Lark failure, never a traceback

@@ -54,6 +54,15 @@ class _Paren:
     expr: ir.Expr
 
 
+@dataclass(frozen=True)
+class _Row:
+    """One line of a table: its cell, bar and arrow tokens, and the ``with`` weight."""
+
+    tokens: tuple[Token, ...]
+    weight: _Setting | None
+    span: Span
+
+
 def _un(x: Any) -> Any:
     return x.expr if isinstance(x, _Paren) else x
 
@@ -354,17 +363,83 @@ class FzTransformer(Transformer_NonRecursive):
             self.anchors[(span, "end")] = Span(self.filename, end, 1)
         return ir.Rule(c[0], c[1], weight, enabled, span)
 
-    def table(self, meta: Meta, c: list[Token]) -> tables.RawTable:
+    def row_weight(self, meta: Meta, c: list[Token]) -> _Setting:
+        return _Setting("weight", float(c[0]), self._span(meta))
+
+    def table_row(self, meta: Meta, c: list[Any]) -> _Row:
+        weight = c[-1] if isinstance(c[-1], _Setting) else None
+        toks = tuple(t for t in c if isinstance(t, Token))
+        return _Row(toks, weight, self._span(meta))
+
+    def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
+        rows = [r for r in c if isinstance(r, _Row)]
         raw = tables.RawTable((), (), (), span)
-        if c and c[0] is not None:
+        if rows:
             try:
-                raw = tables.split_table(str(c[0]), self._span(c[0]))
+                inputs, outputs = self._table_header(rows[0])
+                raw = tables.RawTable(inputs, outputs,
+                                      tuple(self._table_row(r) for r in rows[1:]),
+                                      rows[0].span)
             except FzError as err:
                 self.problems.append(err)
         self.anchors[(raw.span, "table")] = span
         self._anchor(raw.span, [], meta)
         return raw
+
+    # the shape of a table line: cells between bars, one arrow between inputs and outputs
+    def _halves(self, row: _Row, what: str) -> list[list[list[Token]]]:
+        halves: list[list[list[Token]]] = [[[]]]
+        for t in row.tokens:
+            if t.type == "ARROW":
+                halves.append([[]])
+            elif t.type == "BAR":
+                halves[-1].append([])
+            else:
+                halves[-1][-1].append(t)
+        if len(halves) != 2:
+            where = row.span
+            if len(halves) > 2:
+                extra = [t for col in halves[2] for t in col]
+                where = self._span(extra[0]) if extra else row.span
+            raise FzError(f"{what} needs exactly one '=>' between input and output "
+                          f"{'columns' if what == 'the table header' else 'cells'}", where)
+        return halves
+
+    def _table_header(self, row: _Row) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        if row.weight is not None:
+            raise FzError("each header column must be a single name", row.weight.span)
+        names: list[tuple[str, ...]] = []
+        for half in self._halves(row, "the table header"):
+            cols = []
+            for col in half:
+                if len(col) != 1 or col[0].type != "CELL" or len(col[0].split()) != 1:
+                    where = self._span(col[0]) if col else row.span
+                    raise FzError("each header column must be a single name", where)
+                cols.append(str(col[0]))
+            names.append(tuple(cols))
+        return names[0], names[1]
+
+    def _table_row(self, row: _Row) -> tables.RawRow:
+        toks = row.tokens
+        if row.weight is not None and toks and toks[-1].type == "BAR":
+            toks = toks[:-1]  # `... | with 0.5` is accepted too
+        halves = self._halves(_Row(toks, row.weight, row.span), "a table row")
+        cells: list[tuple[tables.RawCell | None, ...]] = []
+        for half in halves:
+            out: list[tables.RawCell | None] = []
+            for col in half:
+                if not col:
+                    raise FzError("empty table cell", row.span, hint="write '/' for don't care")
+                if len(col) > 1:
+                    raise FzError(f"unexpected {str(col[1])!r} in a table cell",
+                                  self._span(col[1]), hint=tables.CELL_HINT)
+                tok = col[0]
+                out.append(None if tok.type == "SLASH" else
+                           tables.RawCell(tuple(str(tok).split()), self._span(tok)))
+            cells.append(tuple(out))
+        weight = 1.0 if row.weight is None else row.weight.value
+        return tables.RawRow(cells[0], cells[1], weight, row.span)
 
     def activation_args(self, meta: Meta, c: list[Any]) -> list[Any]:
         return [x for x in c if x is not None]
