@@ -19,11 +19,13 @@ TARGETS: tuple[str, ...] = ("numpy", "c")
 def compile(system: ir.System, target: str = "numpy", **options: Any) -> Any:  # noqa: A001
     """Compile ``system`` for ``target`` (``"numpy"`` or ``"c"``); ``options`` go to the target."""
     if target == "numpy":
-        if options:
-            raise FzError(f"the numpy target takes no options (got {', '.join(sorted(options))})")
+        unknown = sorted(set(options) - {"sparse"})
+        if unknown:
+            raise FzError(f"the numpy target takes no options but 'sparse' (got "
+                          f"{', '.join(unknown)})")
         from fuzzydsl.backends.numpy import compile as _numpy
 
-        return _numpy(system)
+        return _numpy(system, **options)
     if target == "c":
         module = importlib.import_module("fuzzydsl.backends.c")
         return module.compile(system, **options)

@@ -8,6 +8,6 @@ from fuzzydsl.ir import nodes as ir
 __all__ = ["NumpyEvaluator", "compile"]
 
 
-def compile(system: ir.System) -> NumpyEvaluator:  # noqa: A001
-    """Compile ``system`` into a :class:`NumpyEvaluator`."""
-    return NumpyEvaluator(system)
+def compile(system: ir.System, sparse: bool | None = None) -> NumpyEvaluator:  # noqa: A001
+    """Compile ``system`` into a :class:`NumpyEvaluator` (``sparse``: see there)."""
+    return NumpyEvaluator(system, sparse=sparse)

@@ -35,6 +35,7 @@ from fuzzydsl.semantics.norms import SNORMS, TNORMS
 
 from . import memberships, outputs
 from . import rules as R
+from . import sparse as sparse_rules
 from .antecedents import AntecedentBuilder, AntecedentPlan
 from .fused import FusedOutputs
 
@@ -45,6 +46,9 @@ Part = R.Part
 #: below the analytic centroid's threshold); from it on, the general path and its analytic
 #: centroid
 _FUSED_MAX_ROWS = outputs.ANALYTIC_MIN_ROWS
+#: from this many rules on, systems that allow it are evaluated sparsely by default (below it
+#: the dense path's few vectorised steps cost less than the sparse bookkeeping)
+SPARSE_MIN_RULES = 256
 
 
 @dataclass
@@ -76,12 +80,29 @@ class _Block:
     out_props: list[tuple[int, int]] = field(default_factory=list)
 
 
+class _Weights(list):
+    """Stands for a block's rules where only their weights are read."""
+
+    def __init__(self, rules: list) -> None:
+        super().__init__(_W(w) for _, _, w, _ in rules)
+
+
+@dataclass
+class _W:
+    weight: float
+
+
 class NumpyEvaluator:
     """A compiled system. ``evaluate(X)`` maps ``(N, n_inputs)`` (or one row) to
     ``(N, n_outputs)`` float64; see the module docstring for state."""
 
-    def __init__(self, system: ir.System) -> None:
+    def __init__(self, system: ir.System, sparse: bool | None = None) -> None:
+        """``sparse``: evaluate only the rules a row activates (:mod:`.sparse`); None (the
+        default) does so for systems of at least :data:`SPARSE_MIN_RULES` rules where it
+        applies, True wherever it applies, False never. :attr:`sparse` tells which was used,
+        :attr:`dense_reason` why not."""
         self.system = system
+        self._want_sparse = sparse
         self.input_names: tuple[str, ...] = system.input_names
         self.output_names: tuple[str, ...] = system.output_names
         self._n_in = len(system.inputs)
@@ -96,6 +117,21 @@ class NumpyEvaluator:
         hi = np.asarray([v.maximum for v in s.inputs], dtype=float)
         lock = np.asarray([v.lock_range for v in s.inputs], dtype=bool)
         self._clip = (lock.nonzero()[0], lo[lock], hi[lock]) if lock.any() else None
+        self._sparse: sparse_rules.SparseRules | None = None
+        self.dense_reason: str | None = None
+        if self._want_sparse is not False:
+            conj = [(b, sparse_rules.conjunctive_rules(b)) for b in s.blocks if b.enabled]
+            n_rules = sum(len(r) for _, r in conj)
+            reason = None
+            if self._want_sparse is None and n_rules < SPARSE_MIN_RULES:
+                reason = f"fewer than {SPARSE_MIN_RULES} rules"
+            reason = reason or self._sparse_state_reason() or sparse_rules.why_not(s, conj)
+            self.dense_reason = reason
+            if reason is None:
+                self._compile_sparse(conj)
+                return
+        else:
+            self.dense_reason = "dense evaluation asked for"
 
         # input terms read by rules (in first-use order), so the membership table is minimal
         used: list[tuple[str, str]] = []
@@ -203,6 +239,69 @@ class NumpyEvaluator:
         self._fused = None if (self._env_needed or self._stateful or self._ante is None) \
             else FusedOutputs.build(blocks, self._outs, self._enabled_out)
 
+    @property
+    def sparse(self) -> bool:
+        """Whether rules are evaluated sparsely (:mod:`.sparse`)."""
+        return self._sparse is not None
+
+    def _sparse_state_reason(self) -> str | None:
+        s = self.system
+        for v in s.inputs:
+            for t in v.terms:
+                if t.kind == "function":
+                    return "function terms on inputs"
+        for o in s.outputs:
+            for t in o.terms:
+                if t.kind in ("function", "linear"):
+                    return "function or linear terms on outputs"
+        return None
+
+    def _compile_sparse(self, conj: list[tuple[ir.RuleBlock, list]]) -> None:
+        """The sparse plan (:mod:`.sparse`): rules -> one degree per (output, implication,
+        term) slot -> each output's own defuzzification of those slots."""
+        s = self.system
+        self._mu = memberships.build(s, sparse_rules.used_terms(conj))
+        self._outs = [outputs.make(o, i) for i, o in enumerate(s.outputs)]
+        slot_index: dict[tuple[int, str, int], int] = {}
+        self._slot_cols: list[list[int]] = [[] for _ in s.outputs]
+
+        def slot_of(oi: int, implication: str, term: int) -> int:
+            key = (oi, implication, term)
+            if key not in slot_index:
+                slot_index[key] = len(slot_index)
+                self._slot_cols[oi].append(slot_index[key])
+                self._outs[oi].slots.append(outputs.Slot(term, implication))
+            return slot_index[key]
+
+        self._sparse = sparse_rules.build(s, conj, lambda v, t: self._mu.index[(v, t)],
+                                          slot_of)
+        self._slot_cols_arr = [np.asarray(c, dtype=np.intp) for c in self._slot_cols]
+        nonneg = R.degrees_in_unit_interval(s, [(False, b, _Weights(r)) for b, r in conj])
+        for op in self._outs:
+            op.nonneg = nonneg
+            op.finish()
+        self._blocks = []
+        self._ante = None
+        self._initial = self.initial_state()
+        self._enabled_out = [o.enabled for o in s.outputs]
+        self._stateful = False
+        self._env_needed = False
+        self._fused = None
+
+    def _run_sparse(self, X: Array, mu: Array, prev: State,
+                    capture: dict[str, Any] | None) -> tuple[Array, State]:
+        n = X.shape[0]
+        G = self._sparse.degrees(mu)  # type: ignore[union-attr]
+        Y = np.empty((n, self._n_out))
+        for i, op in enumerate(self._outs):
+            if not self._enabled_out[i]:
+                Y[:, i] = np.nan
+                continue
+            cols = self._slot_cols_arr[i]
+            D = G.take(cols, axis=1) if len(cols) else None
+            Y[:, i] = op.post(op.value(D, None, X, {}, capture, None), prev[i])
+        return Y, (tuple(Y[-1].tolist()) if n else prev)
+
     def _find_state(self) -> bool:
         """Whether a row's result can depend on earlier rows beyond lock_previous."""
         s = self.system
@@ -291,6 +390,8 @@ class NumpyEvaluator:
                 for name, p in zip(self.output_names, prev, strict=True):
                     env[name] = np.full(n, p)
             mu = self._mu.evaluate(X, (lambda: env))
+            if self._sparse is not None:
+                return self._run_sparse(X, mu, prev, capture)
             roots = self._ante.evaluate(mu) if self._ante is not None else None
             if self._fused is not None and capture is None and 0 < n < _FUSED_MAX_ROWS:
                 Y = self._fused(roots)  # type: ignore[arg-type]
