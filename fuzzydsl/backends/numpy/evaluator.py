@@ -26,6 +26,7 @@ import numpy as np
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import ACTIVATIONS
+from fuzzydsl.passes import rule_index
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics import activation as act
 from fuzzydsl.semantics import functions
@@ -120,12 +121,12 @@ class NumpyEvaluator:
         self._sparse: sparse_rules.SparseRules | None = None
         self.dense_reason: str | None = None
         if self._want_sparse is not False:
-            conj = [(b, sparse_rules.conjunctive_rules(b)) for b in s.blocks if b.enabled]
+            conj = [(b, rule_index.conjunctive_rules(b)) for b in s.blocks if b.enabled]
             n_rules = sum(len(r) for _, r in conj)
             reason = None
             if self._want_sparse is None and n_rules < SPARSE_MIN_RULES:
                 reason = f"fewer than {SPARSE_MIN_RULES} rules"
-            reason = reason or self._sparse_state_reason() or sparse_rules.why_not(s, conj)
+            reason = reason or self._sparse_state_reason() or rule_index.why_not(s, conj)
             self.dense_reason = reason
             if reason is None:
                 self._compile_sparse(conj)
@@ -260,21 +261,14 @@ class NumpyEvaluator:
         """The sparse plan (:mod:`.sparse`): rules -> one degree per (output, implication,
         term) slot -> each output's own defuzzification of those slots."""
         s = self.system
-        self._mu = memberships.build(s, sparse_rules.used_terms(conj))
+        self._mu = memberships.build(s, rule_index.used_terms(conj))
+        index = rule_index.lower(s, conj)
         self._outs = [outputs.make(o, i) for i, o in enumerate(s.outputs)]
-        slot_index: dict[tuple[int, str, int], int] = {}
         self._slot_cols: list[list[int]] = [[] for _ in s.outputs]
-
-        def slot_of(oi: int, implication: str, term: int) -> int:
-            key = (oi, implication, term)
-            if key not in slot_index:
-                slot_index[key] = len(slot_index)
-                self._slot_cols[oi].append(slot_index[key])
-                self._outs[oi].slots.append(outputs.Slot(term, implication))
-            return slot_index[key]
-
-        self._sparse = sparse_rules.build(s, conj, lambda v, t: self._mu.index[(v, t)],
-                                          slot_of)
+        for k, (oi, implication, term) in enumerate(index.slots):
+            self._slot_cols[oi].append(k)
+            self._outs[oi].slots.append(outputs.Slot(term, implication))
+        self._sparse = sparse_rules.build(index, lambda v, t: self._mu.index[(v, t)])
         self._slot_cols_arr = [np.asarray(c, dtype=np.intp) for c in self._slot_cols]
         nonneg = R.degrees_in_unit_interval(s, [(False, b, _Weights(r)) for b, r in conj])
         for op in self._outs:

@@ -1,0 +1,265 @@
+"""Rules lowered for sparse evaluation, shared by the NumPy and C backends.
+
+A rule ``if x1 is a1 and ... and xm is am`` whose conjunction has an absorbing zero
+(``T(0, v) = T(v, 0) = 0``: every t-norm) has degree 0 wherever one of its terms is 0, and with
+``maximum`` aggregation and a ``minimum``/``algebraic_product`` implication a degree of 0 adds
+nothing to the output's fuzzy set. So a point needs only the rules built from its *active*
+terms: with compact-support terms on a strong partition, two per input, 2^m rules whatever the
+size of the table (64 of 15,552 for six inputs).
+
+:func:`lower` groups the rules by *signature* (the inputs their propositions name, in order,
+and the conjunction). In a group, each position has its leaves (distinct hedged terms) and
+each rule a mixed-radix *key* over their local indices; keys are sorted, and each key lists
+its *entries*: (slot, weight) for every consequent of its rules, a slot being one (output,
+implication, term). A backend enumerates a point's active leaves per position, looks their
+combinations up among the keys and joins ``weight * T(leaves...)`` into each entry's slot
+by ``maximum``: the degree the dense path reduces a term's slots to before the implication.
+
+:func:`why_not` says where this does not apply: disjunctions, ``not`` and other hedges that
+map 0 to non-zero, ``any``, rules reading outputs, activation methods other than ``general``,
+aggregations other than ``maximum``, other implications, consequent hedges, weighted
+(Takagi-Sugeno/Tsukamoto) outputs, non-static output terms, negative or non-finite weights.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzydsl.ir import nodes as ir
+from fuzzydsl.semantics.hedges import apply_hedges
+from fuzzydsl.semantics.kinds import is_integral
+from fuzzydsl.semantics.norms import TNORMS
+
+_PROBE = (0.0, 0.25, 0.5, 1.0)
+
+
+def term_index(var: ir.InputVariable | ir.OutputVariable, name: str) -> int:
+    """The last term of that name (fuzzylite's {name: term} look-up)."""
+    for i in range(len(var.terms) - 1, -1, -1):
+        if var.terms[i].name == name:
+            return i
+    raise KeyError(f"variable '{var.name}' has no term '{name}'")
+
+
+#: a proposition as (variable, term, hedges)
+Prop = tuple[str, "str | None", tuple[str, ...]]
+
+
+def _conjuncts(node: ir.Antecedent) -> list[Prop] | None:
+    """The propositions of an and-only antecedent, left to right (None if it has an or)."""
+    out: list[Prop] = []
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ir.Proposition):
+            out.append((n.variable, n.term, n.hedges))
+        elif isinstance(n, ir.Or):
+            return None
+        else:
+            stack.append(n.right)
+            stack.append(n.left)
+    return out
+
+
+def conjunctive_rules(block: ir.RuleBlock
+                      ) -> list[tuple[list[Prop] | None, list[Prop], float, bool]]:
+    """The block's rules as (and-ed propositions or None, consequents, weight, enabled), in
+    order; table rows are read directly (the rules :func:`row_rule` would build)."""
+    out: list[tuple[list[Prop] | None, list[Prop], float, bool]] = []
+    for item in block.items:
+        if isinstance(item, ir.Rule):
+            out.append((_conjuncts(item.antecedent),
+                        [(c.variable, c.term, c.hedges) for c in item.consequents],
+                        item.weight, item.enabled))
+            continue
+        heads_in, heads_out = item.inputs, item.outputs
+        for row in item.rows:
+            props = [(c.variable or h, c.term, c.hedges)
+                     for h, c in zip(heads_in, row.inputs, strict=False) if c is not None]
+            cons = [(c.variable or h, c.term, c.hedges)
+                    for h, c in zip(heads_out, row.outputs, strict=False) if c is not None]
+            if props and cons:
+                out.append((props, cons, row.weight, True))
+    return out
+
+
+@functools.cache
+def absorbing(norm: str) -> bool:
+    """Whether ``T(0, v) = T(v, 0) = 0`` for the t-norm (checked on its implementation)."""
+    f = TNORMS[norm].raw  # type: ignore[attr-defined]
+    with np.errstate(all="ignore"):
+        v = np.asarray(_PROBE)
+        z = np.zeros_like(v)
+        return bool(np.all(f(z, v) == 0.0) and np.all(f(v, z) == 0.0))
+
+
+@functools.cache
+def _zero_preserving(hedges: tuple[str, ...]) -> bool:
+    with np.errstate(all="ignore"):
+        return float(apply_hedges(hedges, 0.0)) == 0.0
+
+
+def why_not(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]] | None = None
+            ) -> str | None:
+    """Why the system cannot be evaluated sparsely, or None if it can. ``blocks``: the
+    enabled blocks with their :func:`conjunctive_rules`, if already known."""
+    outs = {o.name: o for o in system.outputs}
+    inputs = set(system.input_names)
+    if blocks is None:
+        blocks = [(b, conjunctive_rules(b)) for b in system.blocks if b.enabled]
+    checked: set[tuple[str, str | None, str]] = set()
+    for b, rules in blocks:
+        a = b.activation or ir.Activation()
+        if a.kind != "general":
+            return f"activation '{a.kind}'"
+        for props, cons, weight, _ in rules:
+            if props is None:
+                return "a rule with 'or'"
+            if not (math.isfinite(weight) and weight >= 0.0):
+                return "a negative or non-finite rule weight"
+            if len(props) > 1 and (b.conjunction is None or not absorbing(b.conjunction)):
+                return f"conjunction '{b.conjunction}' without an absorbing zero"
+            for var, _, hedges in props:
+                if var not in inputs:
+                    return "a rule reading an output"
+                if hedges and (hedges[-1] == "any" or not _zero_preserving(hedges)):
+                    return f"hedges '{' '.join(hedges)}' that map 0 to non-zero"
+            for var, term, hedges in cons:
+                o = outs[var]
+                if not o.enabled:
+                    continue
+                if hedges:
+                    return "a consequent with hedges"
+                key = (var, term, b.implication or "")
+                if key in checked:
+                    continue
+                checked.add(key)
+                if b.implication not in ("minimum", "algebraic_product"):
+                    return f"implication '{b.implication}'"
+                if not is_integral(o) or o.aggregation != "maximum":
+                    return f"output '{o.name}' is not integral with maximum aggregation"
+                t = o.terms[term_index(o, term or "")]
+                if t.kind in ("linear", "function"):
+                    return f"output term '{t.name}' of '{o.name}' is not static"
+    return None
+
+
+def used_terms(blocks: list[tuple[ir.RuleBlock, list]]) -> list[tuple[str, str]]:
+    """The (input, term) pairs the rules read, in first-use order."""
+    seen: dict[tuple[str, str], None] = {}
+    for _, rules in blocks:
+        for props, _, _, _ in rules:
+            for var, term, _ in props:
+                seen.setdefault((var, term or ""), None)
+    return list(seen)
+
+
+@dataclass
+class IndexGroup:
+    """The rules of one signature (see the module docstring)."""
+
+    variables: tuple[str, ...]  # the input of each position
+    conjunction: str | None  # None: one position
+    leaves: list[np.ndarray]  # per position: leaf ids (into RuleIndex.leaves) by local index
+    strides: np.ndarray  # mixed-radix strides of the positions (int64)
+    keys: np.ndarray  # sorted unique keys (int64)
+    indptr: np.ndarray  # entries of keys[k]: indptr[k]:indptr[k+1]
+    entry_slot: np.ndarray  # (entries,) slot ids
+    entry_weight: np.ndarray  # (entries,) rule weights
+    entry_locals: np.ndarray  # (entries, positions) local leaf index of each entry's rule
+    n_rules: int
+
+    @property
+    def unit_weights(self) -> bool:
+        return bool(np.all(self.entry_weight == 1.0))
+
+    @property
+    def size(self) -> int:
+        """Number of possible keys (the product of the positions' leaf counts)."""
+        return int(math.prod(len(v) for v in self.leaves))
+
+
+@dataclass
+class RuleIndex:
+    """Enabled rules of some blocks, lowered: leaves, slots and signature groups."""
+
+    leaves: list[tuple[str, str, tuple[str, ...]]]  # (input, term, hedges)
+    slots: list[tuple[int, str, int]]  # (output index, implication, term index)
+    groups: list[IndexGroup]
+
+
+def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]]) -> RuleIndex:
+    """Lower the enabled rules of ``blocks`` (each with its :func:`conjunctive_rules`; the
+    system must pass :func:`why_not`). Rules on a disabled input never fire and are left
+    out, as are disabled rules and consequents on disabled outputs."""
+    enabled_in = {v.name: v.enabled for v in system.inputs}
+    outs = {o.name: (i, o) for i, o in enumerate(system.outputs)}
+    leaf_index: dict[Prop, int] = {}
+    leaves: list[tuple[str, str, tuple[str, ...]]] = []
+    slot_index: dict[tuple[int, str, int], int] = {}
+    slot_of: dict[tuple[str, str | None, str], int] = {}
+    sigs: dict[tuple[tuple[str, ...], str | None],
+               tuple[list[dict[int, int]], list[tuple[list[int], list[tuple[int, float]]]]]] = {}
+    for b, rules in blocks:
+        impl = b.implication or ""
+        for props, cons, weight, enabled in rules:
+            if not enabled or not all(enabled_in[v] for v, _, _ in props):
+                continue
+            entries = []
+            for var, term, _ in cons:
+                skey = (var, term, impl)
+                if skey not in slot_of:
+                    oi, o = outs[var]
+                    if o.enabled:
+                        key = (oi, impl, term_index(o, term or ""))
+                        slot_of[skey] = slot_index.setdefault(key, len(slot_index))
+                    else:
+                        slot_of[skey] = -1
+                if slot_of[skey] >= 0:
+                    entries.append((slot_of[skey], weight))
+            if not entries:
+                continue
+            ids = []
+            for p in props:
+                leaf = leaf_index.get(p)
+                if leaf is None:
+                    leaf = leaf_index[p] = len(leaves)
+                    leaves.append((p[0], p[1] or "", p[2]))
+                ids.append(leaf)
+            sig = (tuple(p[0] for p in props), b.conjunction if len(props) > 1 else None)
+            group = sigs.get(sig)
+            if group is None:
+                group = sigs[sig] = ([{} for _ in props], [])
+            local = [pm.setdefault(leaf, len(pm)) for pm, leaf in zip(group[0], ids,
+                                                                       strict=True)]
+            group[1].append((local, entries))
+    groups = [_group(sig, pos_maps, members) for sig, (pos_maps, members) in sigs.items()]
+    return RuleIndex(leaves, sorted(slot_index, key=slot_index.__getitem__), groups)
+
+
+def _group(sig: tuple[tuple[str, ...], str | None], pos_maps: list[dict[int, int]],
+           members: list[tuple[list[int], list[tuple[int, float]]]]) -> IndexGroup:
+    sizes = [len(pm) for pm in pos_maps]
+    strides = np.ones(len(sizes), dtype=np.int64)
+    for j in range(len(sizes) - 2, -1, -1):
+        strides[j] = strides[j + 1] * sizes[j + 1]
+    local = np.asarray([m[0] for m in members], dtype=np.int64).reshape(len(members), -1)
+    keys = local @ strides
+    order = np.argsort(keys, kind="stable")
+    counts = np.asarray([len(m[1]) for m in members], dtype=np.int64)[order]
+    ukeys, first = np.unique(keys[order], return_index=True)
+    # entries in key order (rules of one key in rule order, then consequent order)
+    e_slot = np.asarray([s for i in order for s, _ in members[i][1]], dtype=np.intp)
+    e_weight = np.asarray([w for i in order for _, w in members[i][1]], dtype=float)
+    rule_start = np.concatenate([[0], np.cumsum(counts)])
+    indptr = np.append(rule_start[first], rule_start[-1]).astype(np.intp)
+    return IndexGroup(
+        variables=sig[0], conjunction=sig[1],
+        leaves=[np.asarray(sorted(pm, key=pm.__getitem__), dtype=np.intp) for pm in pos_maps],
+        strides=strides, keys=ukeys, indptr=indptr, entry_slot=e_slot, entry_weight=e_weight,
+        entry_locals=local[np.repeat(order, counts)], n_rules=len(members),
+    )
