@@ -38,6 +38,7 @@ __all__ = [
     "rule_tables",
     "rule_blocks",
     "systems",
+    "conjunctive_systems",
     "input_points",
 ]
 
@@ -453,3 +454,72 @@ def input_points(system: ir.System, n: int = 16) -> st.SearchStrategy[np.ndarray
         )
     row = st.tuples(*cols)
     return st.lists(row, min_size=1, max_size=n).map(lambda rows: np.array(rows, dtype=float))
+
+
+#: compact support (triangle ... spike) and infinite support (gaussian, bell, sigmoid ...)
+_CONJ_KINDS = ("triangle", "trapezoid", "rectangle", "cosine", "gaussian", "bell", "sigmoid",
+         "z_shape", "s_shape", "ramp")
+_ZERO_HEDGES = ((), (), (), ("very",), ("somewhat",), ("extremely",), ("very", "very"))
+_CONJ_TNORMS = ("minimum", "algebraic_product", "bounded_difference", "drastic_product",
+          "einstein_product", "hamacher_product", "nilpotent_minimum")
+
+
+def _conj_term(draw: st.DrawFn, name: str) -> ir.Term:
+    kind = draw(st.sampled_from(_CONJ_KINDS))
+    c = draw(st.floats(-1.2, 1.2))
+    w = draw(st.floats(0.05, 1.0))
+    params = {
+        "triangle": (c - w, c, c + w),
+        "trapezoid": (c - w, c - w / 3, c + w / 4, c + w),
+        "rectangle": (c - w, c + w),
+        "cosine": (c, w),
+        "gaussian": (c, w / 3),
+        "bell": (c, w, 2.0),
+        "sigmoid": (c, 8.0 / w),
+        "z_shape": (c - w, c + w),
+        "s_shape": (c - w, c + w),
+        "ramp": (c - w, c + w),
+    }[kind]
+    height = draw(st.sampled_from((1.0, 1.0, 0.8)))
+    return ir.Term(name, kind, params, height)
+
+
+@st.composite
+def conjunctive_systems(draw: st.DrawFn) -> ir.System:
+    """Mamdani systems of conjunctive rules (what sparse evaluation applies to,
+    :mod:`fuzzydsl.passes.rule_index`): and-only rules over 1..4 inputs (some don't care),
+    terms of compact and of infinite support, zero-preserving hedges, weights (0 included),
+    disabled rules, every t-norm, one or two blocks and outputs."""
+    n_in = draw(st.integers(1, 4))
+    inputs = tuple(
+        ir.InputVariable(f"x{i}", -1.0, 1.0,
+                         tuple(_conj_term(draw, f"t{j}") for j in range(draw(st.integers(1, 5)))),
+                         lock_range=draw(st.booleans()))
+        for i in range(n_in))
+    outputs = []
+    for k in range(draw(st.integers(1, 2))):
+        terms = tuple(ir.Term(f"o{j}", "triangle", (-1 + j * 0.5 - 0.5, -1 + j * 0.5,
+                                                     -1 + j * 0.5 + 0.5)) for j in range(5))
+        outputs.append(ir.OutputVariable(
+            f"y{k}", -1.0, 1.0, terms,
+            ir.Defuzzifier(draw(st.sampled_from(("centroid", "bisector", "mean_of_maximum"))),
+                           draw(st.sampled_from((51, 101)))),
+            "maximum", default=draw(st.sampled_from((np.nan, 0.0)))))
+    blocks = []
+    for _ in range(draw(st.integers(1, 2))):
+        rules = []
+        for _ in range(draw(st.integers(1, 40))):
+            chosen = [v for v in inputs if draw(st.integers(0, 3))] or [inputs[0]]
+            props = [ir.Proposition(v.name, draw(st.sampled_from(v.terms)).name,
+                                    draw(st.sampled_from(_ZERO_HEDGES))) for v in chosen]
+            ante: ir.Antecedent = props[0]
+            for p in props[1:]:
+                ante = ir.And(ante, p)
+            cons = tuple(ir.Proposition(o.name, draw(st.sampled_from(o.terms)).name)
+                         for o in draw(st.permutations(outputs))[:draw(st.integers(1, 2))])
+            rules.append(ir.Rule(ante, cons, draw(st.sampled_from((1.0, 1.0, 0.5, 0.0))),
+                                 draw(st.integers(0, 9)) > 0))
+        blocks.append(ir.RuleBlock(
+            f"b{len(blocks)}", tuple(rules), draw(st.sampled_from(_CONJ_TNORMS)), None,
+            draw(st.sampled_from(("minimum", "algebraic_product")))))
+    return ir.System("random", inputs, tuple(outputs), tuple(blocks))

@@ -95,13 +95,14 @@ class CEvaluator:
 
     def __init__(self, system: ir.System, real: str = "double", prefix: str | None = None,
                  cc: str | None = None, flags: Sequence[str] = DEFAULT_FLAGS,
-                 tables: str = "auto", _library: Any = None) -> None:
+                 tables: str = "auto", _library: Any = None, rule_tables: str = "auto") -> None:
         self.system = system
         self.input_names: tuple[str, ...] = system.input_names
         self.output_names: tuple[str, ...] = system.output_names
         self.real = real
         self.prefix = c_prefix(system.name, prefix, system.span)
-        self.header = render_header(system, real=real, prefix=self.prefix, tables=tables)
+        self.header = render_header(system, real=real, prefix=self.prefix, tables=tables,
+                                    rule_tables=rule_tables)
         self.stateful = f"{self.prefix}_state" in self.header
         if _library is None:
             path = build_shared(library_source([(self.prefix, self.header)]), cc, flags)

@@ -69,9 +69,12 @@ class _Out:
 
 
 class _Emitter:
-    def __init__(self, system: ir.System, real: Real, names: Names, tables: str) -> None:
+    def __init__(self, system: ir.System, real: Real, names: Names, tables: str,
+                 rule_tables: str = "auto") -> None:
         self.s = system
         self.tables = tables
+        self.rule_tables = rule_tables
+        self.index_tables: list[dict[str, Any]] = []  # see backends/c/rule_tables.py
         self.real = real
         self.names = names
         self.x = Exprs(real, names.helper)
@@ -304,6 +307,10 @@ class _Emitter:
         kind = a.kind
         self.emit(f"/* rule block {_c_comment(block.name or '(unnamed)')}: {kind} */")
         if kind == "general":
+            from fuzzydsl.backends.c.rule_tables import emit_table_block
+
+            if emit_table_block(self, block):
+                return
             for rule in rules:
                 if self.effective(rule):
                     self.trigger(rule, self.rule_degree(rule, block), block)
@@ -472,20 +479,23 @@ def _c_comment(text: str) -> str:
 
 
 def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
-            tables: str = "auto") -> dict[str, Any]:
+            tables: str = "auto", rule_tables: str = "auto") -> dict[str, Any]:
     """The template view of ``system`` for C type ``real`` and name ``prefix``; ``tables``
     (``auto``/``always``/``never``) says which output terms are precomputed on their grid
-    (see :mod:`fuzzydsl.backends.c.integral`)."""
+    (see :mod:`fuzzydsl.backends.c.integral`), ``rule_tables`` which rule blocks are index
+    tables and a loop (:mod:`fuzzydsl.backends.c.rule_tables`)."""
     from fuzzydsl.backends.c.integral import TABLE_MODES
+    from fuzzydsl.backends.c.rule_tables import check_mode
 
     if tables not in TABLE_MODES:
         raise FzError(f"unknown tables mode {tables!r}", hint="auto, always or never")
+    check_mode(rule_tables)
     pfx = c_prefix(system.name, prefix, system.span)
     names = Names(pfx)
     r = Real(real, names.real)
     for v in (*system.inputs, *system.outputs):
         check_identifier(v.name, "variable name", v.span)
-    em = _Emitter(system, r, names, tables)
+    em = _Emitter(system, r, names, tables, rule_tables)
     for b in system.blocks:
         if b.enabled:
             em.block(b)
@@ -525,6 +535,7 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "body": body,
         "used": sorted(em.x.used),
         "tables": [{"name": n, "literals": v} for n, v in em.x.tables],
+        "index_tables": em.index_tables,
         "H": helper_names,
         "nan": nan,
         "lit": r.lit,

@@ -25,14 +25,16 @@ def _env() -> jinja2.Environment:
 
 
 def render_header(system: ir.System, real: str = "double", prefix: str | None = None,
-                  tables: str = "auto") -> str:
+                  tables: str = "auto", rule_tables: str = "auto") -> str:
     """The C99 header for ``system``: ``real`` is ``double`` or ``float``; ``prefix`` names
     everything it defines (default: the system name in snake case); ``tables``: which output
     terms are precomputed on their grid into ``static const`` arrays (``auto``: those that
-    cost a transcendental call per point; ``always``; ``never``, the smallest flash)."""
+    cost a transcendental call per point; ``always``; ``never``, the smallest flash);
+    ``rule_tables``: which rule blocks become index tables and a loop (``auto``: big ones,
+    see :mod:`fuzzydsl.backends.c.rule_tables`; ``always``; ``never``)."""
     if not system.outputs:
         raise FzError(f"system '{system.name}' has no outputs: nothing to compile", system.span)
-    view = prepare(system, real=real, prefix=prefix, tables=tables)
+    view = prepare(system, real=real, prefix=prefix, tables=tables, rule_tables=rule_tables)
     env = _env()
     text = env.get_template("header.h.j2").render(**view, F=view["fn"])
     # one blank line at most, for stable, readable output
