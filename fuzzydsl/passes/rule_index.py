@@ -103,10 +103,11 @@ def _zero_preserving(hedges: tuple[str, ...]) -> bool:
         return float(apply_hedges(hedges, 0.0)) == 0.0
 
 
-def why_not(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]] | None = None
-            ) -> str | None:
+def why_not(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]] | None = None,
+            consequents: bool = True) -> str | None:
     """Why the system cannot be evaluated sparsely, or None if it can. ``blocks``: the
-    enabled blocks with their :func:`conjunctive_rules`, if already known."""
+    enabled blocks with their :func:`conjunctive_rules`, if already known; without
+    ``consequents`` only the antecedents are checked (for the rules' degrees alone)."""
     outs = {o.name: o for o in system.outputs}
     inputs = set(system.input_names)
     if blocks is None:
@@ -128,7 +129,7 @@ def why_not(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]] | None = 
                     return "a rule reading an output"
                 if hedges and (hedges[-1] == "any" or not _zero_preserving(hedges)):
                     return f"hedges '{' '.join(hedges)}' that map 0 to non-zero"
-            for var, term, hedges in cons:
+            for var, term, hedges in (cons if consequents else ()):
                 o = outs[var]
                 if not o.enabled:
                     continue
@@ -192,10 +193,12 @@ class RuleIndex:
     groups: list[IndexGroup]
 
 
-def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]]) -> RuleIndex:
+def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]],
+          one_slot: bool = False) -> RuleIndex:
     """Lower the enabled rules of ``blocks`` (each with its :func:`conjunctive_rules`; the
     system must pass :func:`why_not`). Rules on a disabled input never fire and are left
-    out, as are disabled rules and consequents on disabled outputs."""
+    out, as are disabled rules and consequents on disabled outputs. With ``one_slot`` every
+    rule goes to one slot, whatever it concludes (the maximum of the rules' degrees)."""
     enabled_in = {v.name: v.enabled for v in system.inputs}
     outs = {o.name: (i, o) for i, o in enumerate(system.outputs)}
     leaf_index: dict[Prop, int] = {}
@@ -209,8 +212,8 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]]) -> RuleInd
         for props, cons, weight, enabled in rules:
             if not enabled or not all(enabled_in[v] for v, _, _ in props):
                 continue
-            entries = []
-            for var, term, _ in cons:
+            entries = [] if not one_slot else [(0, weight)]
+            for var, term, _ in (cons if not one_slot else ()):
                 skey = (var, term, impl)
                 if skey not in slot_of:
                     oi, o = outs[var]
@@ -238,7 +241,8 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]]) -> RuleInd
                                                                        strict=True)]
             group[1].append((local, entries))
     groups = [_group(sig, pos_maps, members) for sig, (pos_maps, members) in sigs.items()]
-    return RuleIndex(leaves, sorted(slot_index, key=slot_index.__getitem__), groups)
+    slots = [(-1, "", -1)] if one_slot else sorted(slot_index, key=slot_index.__getitem__)
+    return RuleIndex(leaves, slots, groups)
 
 
 def _group(sig: tuple[tuple[str, ...], str | None], pos_maps: list[dict[int, int]],

@@ -132,6 +132,46 @@ def indexed_rules_concluding(
 _ZERO = ir.Term("_zero", "constant", (0.0,))
 
 
+def _sparse_max_activation(system: ir.System,
+                           rules: list[tuple[ir.RuleBlock, ir.Rule]]) -> Fn | None:
+    """:func:`max_activation` by sparse evaluation, or None where it does not apply."""
+    from dataclasses import replace
+
+    from fuzzydsl.backends.numpy.sparse import build
+    from fuzzydsl.passes import rule_index
+    from fuzzydsl.semantics._quiet import silenced
+
+    by_block: dict[int, tuple[ir.RuleBlock, list[ir.Rule]]] = {}
+    for block, rule in rules:
+        by_block.setdefault(id(block), (block, []))[1].append(rule)
+    blocks = [(b, rule_index.conjunctive_rules(replace(b, items=tuple(rs))))
+              for b, rs in by_block.values()]
+    if not blocks or rule_index.why_not(system, blocks, consequents=False) is not None:
+        return None
+    try:
+        used = rule_index.used_terms(blocks)
+        column = {key: k for k, key in enumerate(used)}
+        plan = build(rule_index.lower(system, blocks, one_slot=True),
+                     lambda v, t: column[(v, t)])
+        kernels = []
+        for v, t in used:
+            i = system.input_names.index(v)
+            var = system.inputs[i]
+            kernels.append((i, _zero if not var.enabled else _kernel(
+                next(term for term in reversed(var.terms) if term.name == t))))
+    except (FzError, KeyError, StopIteration):
+        return None
+
+    def f(X: np.ndarray) -> np.ndarray:
+        with silenced():
+            if not kernels:
+                return np.zeros(len(X))
+            mu = np.column_stack([k(X[:, i]) for i, k in kernels])
+            return plan.degrees(mu)[:, 0]
+
+    return f
+
+
 def _zero(x: np.ndarray) -> np.ndarray:
     return np.zeros(len(x))
 
@@ -139,7 +179,11 @@ def _zero(x: np.ndarray) -> np.ndarray:
 def max_activation(system: ir.System, rules: list[tuple[ir.RuleBlock, ir.Rule]]) -> Fn:
     """``F(X)[k] = max over the rules of w_r * A_r(X[k])`` (0 when there are no rules); ``X`` has
     one column per input, in declaration order. Each membership a rule reads is computed once
-    per call and shared by the rules."""
+    per call and shared by the rules; where the rules allow it
+    (:mod:`fuzzydsl.passes.rule_index`), only the rules a point activates are evaluated."""
+    sparse = _sparse_max_activation(system, rules)
+    if sparse is not None:
+        return sparse
     needed: dict[tuple[str, str | None], tuple[int, ir.Term | None]] = {}
     # (a disabled input's propositions are 0, `x is any` is 1, whatever the point)
     for _, rule in rules:

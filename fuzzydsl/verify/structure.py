@@ -78,13 +78,19 @@ def structural_findings(system: ir.System) -> Iterator[Finding]:
     * subsumed: a rule's antecedent is covered by a more general rule of the same block (more
       don't cares / larger term sets) that concludes everything it does with at least its
       weight, so (under max aggregation) it never changes the output.
+
+    Rules are compared through indexes (:class:`_Index`), not pairwise, so the cost grows with
+    the number of rules times the candidates each has (a full table: one), and the findings
+    are those of comparing every pair, in the same order.
     """
     infos = rule_infos(system)
+    same: dict[frozenset[Cube], list[int]] = {}
+    index = _Index(infos)
     for j, b in enumerate(infos):
         reported = False
-        for a in infos[:j]:
-            if a.cubes != b.cubes:
-                continue
+        earlier = same.setdefault(b.cubes, [])
+        for i in earlier:
+            a = infos[i]
             if a.conclusions == b.conclusions:
                 extra = "" if a.rule.weight == b.rule.weight else (
                     f" (weights {a.rule.weight:g} and {b.rule.weight:g})"
@@ -112,9 +118,11 @@ def structural_findings(system: ir.System) -> Iterator[Finding]:
                         also=(b.block_name,) if b.block_name else (),
                     )
                     reported = True
+        earlier.append(j)
         if reported:
             continue
-        for a in infos:
+        for i in index.candidates(j):
+            a = infos[i]
             if a is b or a.cubes == b.cubes and a.conclusions == b.conclusions:
                 continue
             if not (b.conclusions <= a.conclusions and b.rule.weight <= a.rule.weight):
@@ -130,6 +138,68 @@ def structural_findings(system: ir.System) -> Iterator[Finding]:
                     also=(b.block_name,) if b.block_name else (),
                 )
                 break
+
+
+#: a cube with more atom combinations than this is a candidate for every rule of its block
+_MAX_COMBINATIONS = 64
+
+
+class _Index:
+    """Candidates ``a`` for "``b`` is subsumed by ``a``": every rule of ``b``'s block whose
+    antecedent could be ordered above ``b``'s (a superset of the true ones, in rule order).
+
+    A cube ``ca`` can be above ``cb`` only if it constrains a subset ``S`` of ``cb``'s
+    variables and, on each of them, its atoms include ``cb``'s; in particular the smallest
+    atom of ``cb`` on each variable of ``S``. So each cube of each rule is filed under
+    (block, S, one atom per variable) for every choice of its atoms, and ``b`` looks up, for
+    each variable set ``S`` filed in its block within its first cube's variables, the key of
+    its smallest atoms. Cubes that only compare by equality (repeated variables) are filed
+    under themselves."""
+
+    def __init__(self, infos: list[RuleInfo]) -> None:
+        self.infos = infos
+        self.keys: dict[tuple, list[int]] = {}
+        self.signatures: dict[int, set[tuple[str, ...]]] = {}
+        self.everywhere: dict[int, list[int]] = {}
+        for i, info in enumerate(infos):
+            for cube in info.cubes:
+                self._file(i, info.block, cube)
+
+    def _file(self, i: int, block: int, cube: Cube) -> None:
+        if cube.repeated:
+            self.keys.setdefault((block, "=", cube), []).append(i)
+            return
+        clauses = sorted(cube.clauses, key=lambda c: c[0])
+        sig = tuple(v for v, _ in clauses)
+        combos = 1
+        for _, atoms in clauses:
+            combos *= len(atoms)
+        if combos > _MAX_COMBINATIONS:
+            self.everywhere.setdefault(block, []).append(i)
+            return
+        self.signatures.setdefault(block, set()).add(sig)
+        choices: list[tuple[Atom, ...]] = [()]
+        for _, atoms in clauses:
+            choices = [c + (atom,) for c in choices for atom in atoms]
+        for c in choices:
+            self.keys.setdefault((block, sig, c), []).append(i)
+
+    def candidates(self, j: int) -> list[int]:
+        b = self.infos[j]
+        found: set[int] = set(self.everywhere.get(b.block, ()))
+        cube = min(b.cubes, key=_cube_order)  # any one cube of b must be covered
+        found.update(self.keys.get((b.block, "=", cube), ()))
+        if not cube.repeated:
+            mine = {v: min(atoms) for v, atoms in cube.clauses}
+            for sig in self.signatures.get(b.block, ()):
+                if all(v in mine for v in sig):
+                    found.update(self.keys.get((b.block, sig, tuple(mine[v] for v in sig)), ()))
+        # the pairwise check ran over every rule: keep its order (and its first match)
+        return sorted(found)
+
+
+def _cube_order(c: Cube) -> tuple:
+    return (c.repeated, sorted((v, sorted(a)) for v, a in c.clauses))
 
 
 def _spans(info: RuleInfo) -> tuple[Span, ...]:
