@@ -24,11 +24,13 @@ from fuzzydsl.ir.nodes import (
     System,
     TableRow,
     Term,
+    TermSet,
     Unary,
 )
 
 __all__ = [
     "Activation", "And", "Antecedent", "Binary", "Call", "Cell", "Defuzzifier", "Expr",
     "InputVariable", "Name", "Num", "Or", "OutputVariable", "Property", "Proposition", "Rule",
-    "RuleBlock", "RuleItem", "RuleTable", "Suppression", "System", "TableRow", "Term", "Unary",
+    "RuleBlock", "RuleItem", "RuleTable", "Suppression", "System", "TableRow", "Term", "TermSet",
+    "Unary",
 ]

@@ -118,10 +118,24 @@ class Term:
 
 
 @dataclass(frozen=True)
+class TermSet:
+    """``terms NAME { term ... }``: terms that variables declared with ``uses NAME`` share."""
+
+    name: str
+    terms: tuple[Term, ...] = ()
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
 class InputVariable:
     """An input: a range ``[minimum, maximum]`` and its terms.
 
     ``lock_range`` clamps the input value into the range before fuzzification (fuzzylite).
+
+    How it was written (for printing back; :func:`fuzzydsl.passes.reuse.expand_reuse` drops
+    it): ``uses`` names the term sets whose terms open ``terms`` (in order, expanded);
+    ``declared_with`` lists the variables declared in the same block (``input a, b [..]``),
+    itself included, empty when declared alone.
     """
 
     name: str
@@ -131,6 +145,8 @@ class InputVariable:
     lock_range: bool = False
     enabled: bool = True
     description: str = ""
+    uses: tuple[str, ...] = ()
+    declared_with: tuple[str, ...] = ()
     span: Span | None = _span()
 
     def __post_init__(self) -> None:
@@ -163,6 +179,7 @@ class OutputVariable:
 
     ``default`` is returned when no rule fires (may be NaN); ``lock_previous`` returns the
     previous valid output instead (state); ``lock_range`` clamps the defuzzified value.
+    ``uses`` and ``declared_with``: as for :class:`InputVariable`.
     """
 
     name: str
@@ -176,6 +193,8 @@ class OutputVariable:
     lock_range: bool = False
     enabled: bool = True
     description: str = ""
+    uses: tuple[str, ...] = ()
+    declared_with: tuple[str, ...] = ()
     span: Span | None = _span()
 
     def __post_init__(self) -> None:
@@ -358,6 +377,8 @@ class System:
     infer it from the outputs (as fuzzylite does). Evaluation order: rule blocks in order,
     then outputs in order. ``lint_epsilon`` (``lint epsilon E`` in ``.fz``) is the threshold
     of the linter's incompleteness and coverage checks for this file (None: the default).
+    ``term_sets``: the named term sets as written (their terms are already in the variables
+    that use them).
     """
 
     name: str
@@ -369,6 +390,7 @@ class System:
     properties: tuple[Property, ...] = ()
     suppressions: tuple[Suppression, ...] = ()
     lint_epsilon: float | None = None
+    term_sets: tuple[TermSet, ...] = ()
     span: Span | None = _span()
 
     def __post_init__(self) -> None:
@@ -403,7 +425,8 @@ class System:
 
 
 NODE_TYPES: tuple[type, ...] = (
-    Num, Name, Unary, Binary, Call, Term, InputVariable, Defuzzifier, OutputVariable,
+    Num, Name, Unary, Binary, Call, Term, TermSet, InputVariable, Defuzzifier,
+    OutputVariable,
     Proposition, And, Or, Rule, Cell, TableRow, RuleTable, Activation, RuleBlock, Property,
     Suppression, System, Span,
 )

@@ -9,7 +9,7 @@ minimal parentheses, and rule tables aligned in columns.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.ir import nodes as ir
@@ -229,12 +229,14 @@ class _Printer:
             self.emit(1, f"kind {s.kind}", self.anchor(s, "kind"))
         if s.description:
             self.emit(1, f"description {quote(s.description)}", self.anchor(s, "description"))
-        for v in s.inputs:
+        sets = {ts.name: ts for ts in s.term_sets}
+        for ts in s.term_sets:
             self.blank()
-            self.variable(v)
-        for o in s.outputs:
-            self.blank()
-            self.variable(o)
+            self.term_set(ts)
+        for vs in (s.inputs, s.outputs):
+            for group in _declarations(vs):
+                self.blank()
+                self.variable(group, sets)
         for b in s.blocks:
             self.blank()
             self.block(b)
@@ -249,10 +251,32 @@ class _Printer:
             self.emit(1, suppression_text(x), self.at(x))
         self.emit(0, "}", self.anchor(s, "}"))
 
-    def variable(self, v: ir.InputVariable | ir.OutputVariable) -> None:
+    def term_set(self, ts: ir.TermSet) -> None:
+        self.emit(1, f"terms {ts.name} {{", self.at(ts))
+        self.terms(ts.terms)
+        self.emit(1, "}", self.anchor(ts, "}"))
+
+    def terms(self, terms: tuple[ir.Term, ...]) -> None:
+        width = max((len(t.name) for t in terms), default=0)
+        for t in terms:
+            text = f"term {t.name.ljust(width)} = {term_shape(t)}"
+            if t.height != 1.0:
+                text += f" height {fmt_number(t.height)}"
+            self.emit(2, text, self.at(t))
+
+    def variable(self, group: list[ir.InputVariable] | list[ir.OutputVariable],
+                 sets: dict[str, ir.TermSet]) -> None:
+        """One declaration: a variable, or several declared together (same but for names)."""
+        v = group[0]
         word = "input" if isinstance(v, ir.InputVariable) else "output"
         rng = f"[{fmt_number(v.minimum)}, {fmt_number(v.maximum)}]"
-        self.emit(1, f"{word} {v.name} {rng} {{", self.at(v))
+        names = ", ".join(x.name for x in group)
+        shared = _shared_terms(v, sets)
+        own = v.terms[len(shared):] if shared is not None else v.terms
+        head = f"{word} {names} {rng}" + (f" uses {', '.join(v.uses)}" if shared is not None
+                                          else "")
+        body_start = len(self.lines)
+        self.emit(1, f"{head} {{", self.at(v))
         if v.description:
             self.emit(2, f"description {quote(v.description)}", self.anchor(v, "description"))
         if not v.enabled:
@@ -269,12 +293,12 @@ class _Printer:
                 self.emit(2, "lock_previous true", self.anchor(v, "lock_previous"))
         if v.lock_range:
             self.emit(2, "lock_range true", self.anchor(v, "lock_range"))
-        width = max((len(t.name) for t in v.terms), default=0)
-        for t in v.terms:
-            text = f"term {t.name.ljust(width)} = {term_shape(t)}"
-            if t.height != 1.0:
-                text += f" height {fmt_number(t.height)}"
-            self.emit(2, text, self.at(t))
+        self.terms(own)
+        if shared is not None and len(self.lines) == body_start + 1:
+            # nothing but the shared terms: no body
+            self.lines[-1] = Line(_INDENT + head, self.lines[-1].source,
+                                  self.anchor(v, "}"))
+            return
         self.emit(1, "}", self.anchor(v, "}"))
 
     def block(self, b: ir.RuleBlock) -> None:
@@ -320,6 +344,37 @@ class _Printer:
         for r, cells in zip(t.rows, rows, strict=True):
             self.emit(3, line(cells, len(r.inputs), r.weight), self.at(r))
         self.emit(2, "}", self.anchor(t, "}"))
+
+
+def _shared_terms(v: ir.InputVariable | ir.OutputVariable,
+                  sets: dict[str, ir.TermSet]) -> tuple[ir.Term, ...] | None:
+    """The terms ``v`` takes from the sets it ``uses``, if its terms still start with them
+    (else None: its terms are printed in full)."""
+    if not v.uses or not all(name in sets for name in v.uses):
+        return None
+    shared = tuple(t for name in v.uses for t in sets[name].terms)
+    return shared if v.terms[:len(shared)] == shared else None
+
+
+def _declarations(variables: tuple[ir.InputVariable, ...] | tuple[ir.OutputVariable, ...]
+                  ) -> list[list]:
+    """The variables in declarations: those declared together stay together where they are
+    still alike (the same but for their names) and consecutive; others one by one."""
+    out: list[list] = []
+    k = 0
+    while k < len(variables):
+        v = variables[k]
+        n = len(v.declared_with)
+        members = list(variables[k:k + n])
+        if (n > 1 and v.name == v.declared_with[0]
+                and tuple(m.name for m in members) == v.declared_with
+                and all(replace(m, name=v.name) == v for m in members)):
+            out.append(members)
+            k += n
+        else:
+            out.append([v])
+            k += 1
+    return out
 
 
 def to_lines(system: ir.System, anchors: Anchors | None = None) -> list[Line]:

@@ -55,6 +55,14 @@ class _Paren:
 
 
 @dataclass(frozen=True)
+class _Uses:
+    """``uses A, B``: the term sets a declaration takes its first terms from."""
+
+    names: tuple[str, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
 class _Row:
     """One line of a table: its cell, bar and arrow tokens, and the ``with`` weight."""
 
@@ -102,6 +110,7 @@ class FzTransformer(Transformer_NonRecursive):
         # (owner span, setting) -> source line, for what the IR does not locate (settings,
         # closing braces); used by `fuzzydsl fmt` to keep comments in place.
         self.anchors: dict[tuple[Span, str], Span] = {}
+        self.uses_at: dict[int, Span] = {}  # id(first variable of a declaration) -> `uses`
 
     # ------------------------------------------------------------ helpers
     def _span(self, meta: Meta | Token) -> Span:
@@ -245,35 +254,108 @@ class FzTransformer(Transformer_NonRecursive):
         height = c[2] if len(c) > 2 else 1.0
         return ir.Term(str(c[0]), kind, params, height, expr, self._span(meta))
 
-    def input(self, meta: Meta, c: list[Any]) -> ir.InputVariable:
-        lo, hi = c[1]
-        terms = tuple(x for x in c[2:] if isinstance(x, ir.Term))
-        s = {k: v.value for k, v in self._settings(c[2:], f"input '{c[0]}'").items()}
-        self._anchor(self._span(meta), c[2:], meta)
-        return ir.InputVariable(
-            str(c[0]), lo, hi, terms,
-            lock_range=s.get("lock_range", False),
-            enabled=s.get("enabled", True),
-            description=s.get("description", ""),
-            span=self._span(meta),
-        )
+    def names(self, meta: Meta, c: list[Token]) -> list[Token]:
+        return list(c)
 
-    def output(self, meta: Meta, c: list[Any]) -> ir.OutputVariable:
-        lo, hi = c[1]
-        terms = tuple(x for x in c[2:] if isinstance(x, ir.Term))
-        s = {k: v.value for k, v in self._settings(c[2:], f"output '{c[0]}'").items()}
-        self._anchor(self._span(meta), c[2:], meta)
-        return ir.OutputVariable(
-            str(c[0]), lo, hi, terms,
-            defuzzifier=s.get("defuzzifier"),
-            aggregation=s.get("aggregation"),
-            default=s.get("default", math.nan),
-            lock_previous=s.get("lock_previous", False),
-            lock_range=s.get("lock_range", False),
-            enabled=s.get("enabled", True),
-            description=s.get("description", ""),
-            span=self._span(meta),
-        )
+    def uses(self, meta: Meta, c: list[Token]) -> _Uses:
+        return _Uses(tuple(str(t) for t in c), self._span(meta))
+
+    def term_set(self, meta: Meta, c: list[Any]) -> ir.TermSet:
+        self._anchor(self._span(meta), [], meta)
+        return ir.TermSet(str(c[0]), tuple(x for x in c[1:] if isinstance(x, ir.Term)),
+                          self._span(meta))
+
+    def _declared(self, meta: Meta, c: list[Any], word: str
+                  ) -> tuple[list[tuple[str, Span]], tuple[float, float], _Uses | None,
+                             list[Any], dict[str, Any], tuple[ir.Term, ...]]:
+        """The parts of an input/output declaration, which may name several variables."""
+        # the first variable is located at the keyword (as a single declaration), the others
+        # at their names
+        names = [(str(t), self._span(meta) if k == 0 else self._span(t))
+                 for k, t in enumerate(c[0])]
+        lo_hi = c[1]
+        uses = c[2] if len(c) > 2 and isinstance(c[2], _Uses) else None
+        items = [x for x in c[2:] if x is not None and not isinstance(x, _Uses)]
+        what = f"{word} '{names[0][0]}'" if len(names) == 1 else \
+            f"{word}s {', '.join(n for n, _ in names)}"
+        s = {k: v.value for k, v in self._settings(items, what).items()}
+        for _, span in names:
+            self._anchor(span, items, meta)
+        terms = tuple(x for x in items if isinstance(x, ir.Term))
+        return names, lo_hi, uses, items, s, terms
+
+    def input(self, meta: Meta, c: list[Any]) -> list[ir.InputVariable]:
+        names, (lo, hi), uses, _, s, terms = self._declared(meta, c, "input")
+        group = tuple(n for n, _ in names) if len(names) > 1 else ()
+        out = [
+            ir.InputVariable(
+                name, lo, hi, terms,
+                lock_range=s.get("lock_range", False),
+                enabled=s.get("enabled", True),
+                description=s.get("description", ""),
+                uses=uses.names if uses else (),
+                declared_with=group,
+                span=span,
+            )
+            for name, span in names
+        ]
+        if uses:
+            self.uses_at[id(out[0])] = uses.span
+        return out
+
+    def output(self, meta: Meta, c: list[Any]) -> list[ir.OutputVariable]:
+        names, (lo, hi), uses, _, s, terms = self._declared(meta, c, "output")
+        group = tuple(n for n, _ in names) if len(names) > 1 else ()
+        out = [
+            ir.OutputVariable(
+                name, lo, hi, terms,
+                defuzzifier=s.get("defuzzifier"),
+                aggregation=s.get("aggregation"),
+                default=s.get("default", math.nan),
+                lock_previous=s.get("lock_previous", False),
+                lock_range=s.get("lock_range", False),
+                enabled=s.get("enabled", True),
+                description=s.get("description", ""),
+                uses=uses.names if uses else (),
+                declared_with=group,
+                span=span,
+            )
+            for name, span in names
+        ]
+        if uses:
+            self.uses_at[id(out[0])] = uses.span
+        return out
+
+    def _with_term_sets(self, variables: list[Any], sets: list[ir.TermSet]) -> list[Any]:
+        """Each variable with the terms of the sets it uses first (unknown sets reported)."""
+        by_name: dict[str, ir.TermSet] = {}
+        for ts in sets:
+            if ts.name in by_name:
+                first = by_name[ts.name].span
+                self._problem(f"term set '{ts.name}' is declared twice", ts.span or Span(
+                    self.filename), hint=f"first declared at line {first.line}" if first else None)
+            by_name[ts.name] = ts
+        out = []
+        where: Span | None = None
+        for v in variables:
+            if id(v) in self.uses_at:
+                where = self.uses_at[id(v)]
+            if not v.uses:
+                out.append(v)
+                continue
+            shared: list[ir.Term] = []
+            for name in v.uses:
+                ts = by_name.get(name)
+                if ts is None:
+                    if v.declared_with[:1] in ((), (v.name,)):  # once per declaration
+                        from fuzzydsl.passes.validate import suggest
+
+                        self._problem(f"unknown term set '{name}'", where or v.span,
+                                      suggest(name, list(by_name)))
+                    continue
+                shared += ts.terms
+            out.append(replace(v, terms=(*shared, *v.terms)))
+        return out
 
     # ------------------------------------------------------------ expressions
     def num(self, meta: Meta, c: list[Token]) -> ir.Num:
@@ -518,11 +600,15 @@ class FzTransformer(Transformer_NonRecursive):
     # ------------------------------------------------------------ the system
     def system(self, meta: Meta, c: list[Any]) -> ir.System:
         name = str(c[0])
-        items = c[1:]
+        items = [y for x in c[1:] for y in (x if isinstance(x, list) else [x])]
         s = {k: v.value for k, v in self._settings(items, f"system '{name}'").items()}
         self._anchor(self._span(meta), items, meta)
-        inputs = tuple(x for x in items if isinstance(x, ir.InputVariable))
-        outputs = tuple(x for x in items if isinstance(x, ir.OutputVariable))
+        term_sets = tuple(x for x in items if isinstance(x, ir.TermSet))
+        variables = self._with_term_sets(
+            [x for x in items if isinstance(x, (ir.InputVariable, ir.OutputVariable))],
+            list(term_sets))
+        inputs = tuple(x for x in variables if isinstance(x, ir.InputVariable))
+        outputs = tuple(x for x in variables if isinstance(x, ir.OutputVariable))
         variables = frozenset(v.name for v in (*inputs, *outputs))
         blocks = tuple(
             replace(b, items=tuple(
@@ -538,6 +624,7 @@ class FzTransformer(Transformer_NonRecursive):
             properties=tuple(x for x in items if isinstance(x, ir.Property)),
             suppressions=tuple(x for x in items if isinstance(x, ir.Suppression)),
             lint_epsilon=s.get("lint_epsilon"),
+            term_sets=term_sets,
             span=self._span(meta),
         )
 
