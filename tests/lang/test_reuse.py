@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pytest
 
 import fuzzydsl
@@ -139,3 +142,14 @@ def test_a_variable_may_be_called_terms_or_uses() -> None:
               validate=False)
     assert s.inputs[0].name == "terms" and s.inputs[0].terms[0].name == "uses"
     assert isinstance(s.inputs[0], ir.InputVariable)
+
+
+def test_the_documented_fragment_reads_as_documented() -> None:
+    docs = (Path(__file__).resolve().parents[2] / "docs" / "language.md").read_text()
+    (fragment,) = [b for b in re.findall(r"```fz\n(.*?)```", docs, re.S) if "terms NP" in b]
+    s = parse("system t {\n" + fragment + "}\n", "language.md")
+    assert [v.name for v in s.inputs] == ["e_x", "e_y", "e_z", "x_a"]
+    assert [t.name for t in s.input("x_a").terms] == ["N", "P", "Z"]
+    assert s.input("x_a").lock_range and not s.input("e_y").lock_range
+    assert [o.name for o in s.outputs] == ["ddl1", "ddl2"]
+    assert parse(fuzzydsl.to_text(s)) == s
