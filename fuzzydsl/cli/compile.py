@@ -33,6 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--tables", default="auto", choices=("auto", "always", "never"),
                    help="precompute output terms on their grid into flash tables: auto (terms "
                         "that cost exp/pow per point), always, never (smallest flash)")
+    p.add_argument("--rule-tables", default="auto", choices=("auto", "always", "never"),
+                   help="rule blocks as static const index tables and a loop: auto (blocks "
+                        "of 64 rules or more), always, never (one statement per rule)")
     p.add_argument("-o", "--output", default=None, metavar="OUT.h",
                    help="where to write the header (default: standard output)")
     p.set_defaults(func=run)
@@ -44,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
     from fuzzydsl.backends.c import render_header
 
     system = fuzzydsl.load(args.file)
-    text = render_header(system, real=args.real, prefix=args.prefix, tables=args.tables)
+    text = render_header(system, real=args.real, prefix=args.prefix, tables=args.tables,
+                         rule_tables=args.rule_tables)
     if args.output is None or args.output == "-":
         sys.stdout.write(text)
         return 0
