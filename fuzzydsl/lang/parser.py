@@ -131,7 +131,7 @@ def parse_source(
                       Span(filename, line, column))
     tree = parse_tree(text, filename)
     check_depth(tree, filename)
-    transformer = FzTransformer(filename)
+    transformer = FzTransformer(filename, text)
     try:
         system = transformer.transform(tree)
     except VisitError as err:

@@ -36,6 +36,12 @@ from fuzzydsl.ir.names import (
 from fuzzydsl.lang import tables
 from fuzzydsl.lang.literals import unquote
 
+#: The keyword a setting is written with, where it differs from its IR name.
+SETTING_KEYWORDS: dict[str, str] = {
+    "aggregation": "aggregate", "defuzzifier": "defuzzify", "conjunction": "and",
+    "disjunction": "or", "lint_epsilon": "lint epsilon", "args": "the interval or value",
+}
+
 
 @dataclass(frozen=True)
 class _Setting:
@@ -103,9 +109,10 @@ def canonical_term(name: str, params: tuple[float, ...]) -> tuple[str, tuple[flo
 class FzTransformer(Transformer_NonRecursive):
     """Builds an :class:`fuzzydsl.ir.nodes.System` from the tree of ``fz.lark``."""
 
-    def __init__(self, filename: str) -> None:
+    def __init__(self, filename: str, text: str = "") -> None:
         super().__init__()
         self.filename = filename
+        self.text = text  # the source, to locate what the tree does not (an empty table)
         self.problems: list[FzError] = []
         # (owner span, setting) -> source line, for what the IR does not locate (settings,
         # closing braces); used by `fuzzydsl fmt` to keep comments in place.
@@ -130,7 +137,8 @@ class FzTransformer(Transformer_NonRecursive):
         for item in items:
             if isinstance(item, _Setting):
                 if item.key in seen:
-                    self._problem(f"'{item.key}' is set twice in {what}", item.span,
+                    written = SETTING_KEYWORDS.get(item.key, item.key)
+                    self._problem(f"'{written}' is set twice in {what}", item.span,
                                   hint=f"first set at line {seen[item.key].span.line}")
                 seen[item.key] = item
         return seen
@@ -456,7 +464,7 @@ class FzTransformer(Transformer_NonRecursive):
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
         rows = [r for r in c if isinstance(r, _Row)]
-        raw = tables.RawTable((), (), (), span)
+        raw = tables.RawTable((), (), (), self._body_start(meta) or span)
         if rows:
             try:
                 inputs, outputs = self._table_header(rows[0])
@@ -468,6 +476,17 @@ class FzTransformer(Transformer_NonRecursive):
         self.anchors[(raw.span, "table")] = span
         self._anchor(raw.span, [], meta)
         return raw
+
+    def _body_start(self, meta: Meta) -> Span | None:
+        """Where a table's body begins (just after its ``{``), if it has one."""
+        start = getattr(meta, "start_pos", None)
+        if not self.text or not isinstance(start, int):
+            return None
+        pos = self.text.find("{", start) + 1
+        if pos <= 0 or pos >= len(self.text) or self.text[pos] == "}":
+            return None
+        line = self.text.count("\n", 0, pos) + 1
+        return Span(self.filename, line, pos - (self.text.rfind("\n", 0, pos) + 1) + 1)
 
     # the shape of a table line: cells between bars, one arrow between inputs and outputs
     def _halves(self, row: _Row, what: str) -> list[list[list[Token]]]:
