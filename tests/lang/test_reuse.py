@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import fuzzydsl
@@ -14,6 +15,8 @@ from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.serialize import dumps, loads
 from fuzzydsl.lang.parser import parse
 from fuzzydsl.passes.reuse import expand_reuse
+
+ROOT = Path(__file__).resolve().parents[2]
 
 REUSED = """system s {
   terms NP {
@@ -153,3 +156,35 @@ def test_the_documented_fragment_reads_as_documented() -> None:
     assert s.input("x_a").lock_range and not s.input("e_y").lock_range
     assert [o.name for o in s.outputs] == ["ddl1", "ddl2"]
     assert parse(fuzzydsl.to_text(s)) == s
+
+
+def _written_out(text: str) -> str:
+    """The ``.fz`` text with every term set inlined and every declaration of several
+    variables written once per variable (a textual expansion, independent of the parser)."""
+    sets = dict(re.findall(r"\n  terms (\w+) \{\n(.*?)\n  \}\n", text, re.S))
+    text = re.sub(r"\n  terms \w+ \{\n.*?\n  \}\n", "\n", text, flags=re.S)
+
+    def one(m: re.Match[str]) -> str:
+        word, names, rng, uses, body = m.groups()
+        shared = "\n".join(sets[u.strip()] for u in uses.split(",")) if uses else ""
+        inner = "\n".join(x for x in (body or "").split("\n") if x.strip())
+        settings = [x for x in inner.split("\n") if x and not x.strip().startswith("term ")]
+        terms = [x for x in inner.split("\n") if x.strip().startswith("term ")]
+        block = "\n".join([*settings, *([shared] if shared else []), *terms])
+        return "".join(f"\n  {word} {n.strip()} {rng} {{\n{block}\n  }}"
+                       for n in names.split(","))
+
+    return re.sub(r"\n  (input|output) ([\w, ]+?) (\[[^\]]*\])(?: uses ([\w, ]+?))?"
+                  r"(?: \{\n(.*?)\n  \}|(?=\n))", one, text, flags=re.S)
+
+
+def test_flc_rewrite_is_the_same_system() -> None:
+    path = ROOT / "rules" / "cr3" / "flc.fz"
+    text = path.read_text()
+    assert len(text.splitlines()) <= 170
+    s = parse(text)
+    plain = parse(_written_out(text))
+    assert expand_reuse(s) == plain and not plain.term_sets
+    X = np.random.default_rng(7).uniform(-1, 1, (400, len(s.inputs))) * np.asarray(
+        [v.maximum for v in s.inputs]) * 0.2
+    assert np.array_equal(fuzzydsl.compile(s)(X), fuzzydsl.compile(plain)(X), equal_nan=True)
