@@ -54,9 +54,11 @@ class FzError(Exception):
         return self.render()
 
 
-class FzWarning(FzError):
+class FzWarning(FzError, UserWarning):
     """A diagnostic that does not stop a file from loading (``FILE:LINE:COL: warning: ...``):
-    something legal that is most likely not what was meant."""
+    something legal that is most likely not what was meant. Also a Python warning category:
+    readers that accept input with a change (a renamed duplicate MF) issue it with
+    :func:`warn`."""
 
     severity = "warning"
 
@@ -71,3 +73,11 @@ class FzErrors(FzError):
 
     def render(self) -> str:
         return "\n".join(e.render() for e in self.errors)
+
+
+def warn(message: str, span: Span | None = None, hint: str | None = None) -> None:
+    """Issue an :class:`FzWarning` as a Python warning (the CLI prints it as
+    ``FILE:LINE:COL: warning: ...``)."""
+    import warnings
+
+    warnings.warn(FzWarning(message, span, hint), stacklevel=2)

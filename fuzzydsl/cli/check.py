@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError, FzWarning
 from fuzzydsl.ir.nodes import System
 
@@ -25,21 +26,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("-q", "--quiet", action="store_true", help="print errors only")
+    add_dialect_option(p)
     p.set_defaults(func=run)
 
 
-def check_file(path: str) -> FzError | None:
+def check_file(path: str, dialect: str | None = None) -> FzError | None:
     """The error of one file, or None when it reads and validates."""
-    return diagnose(path)[0]
+    return diagnose(path, dialect)[0]
 
 
-def diagnose(path: str) -> tuple[FzError | None, list[FzWarning], System | None]:
+def diagnose(path: str, dialect: str | None = None
+             ) -> tuple[FzError | None, list[FzWarning], System | None]:
     """(the error of one file or None, its warnings with their source line, the system)."""
     import fuzzydsl
     from fuzzydsl.passes.validate import warnings
 
     try:
-        system = fuzzydsl.load(path)
+        system = fuzzydsl.load(path, dialect=dialect)
     except FzError as err:
         return err, [], None
     found = warnings(system)
@@ -60,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     """Check every file; keep going after a bad one so all errors are shown."""
     status = 0
     for path in args.files:
-        err, found, _ = diagnose(path)
+        err, found, _ = diagnose(path, getattr(args, "dialect", None))
         for w in found:
             print(w.render(), file=sys.stderr)
         if err is not None:

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.ir.names import GRIDS
 
@@ -41,6 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--with-inputs", action="store_true",
                    help="print the input columns (every CSV column, as read) before the outputs")
     add_integration_options(p)
+    add_dialect_option(p)  # issue 14
     p.set_defaults(func=run)
 
 
@@ -62,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
 
     import fuzzydsl
 
-    system = fuzzydsl.load(args.file, resolution=args.resolution, grid=args.grid)
+    system = fuzzydsl.load(args.file, resolution=args.resolution, grid=args.grid,
+                           dialect=args.dialect)
     names = system.input_names
     if args.input is not None and args.pairs:
         raise FzError("give inputs either as NAME=VALUE pairs or with --input, not both")

@@ -30,6 +30,7 @@ EXPERIMENTS: dict[str, str] = {
     "configurations": "fuzzydsl.experiments.configurations",
     "path-suite": "fuzzydsl.experiments.path_suite",
     "table-v": "fuzzydsl.experiments.table_v",
+    "statics": "fuzzydsl.experiments.statics",
 }
 
 DEFAULT_ROBOT = "robots/cr3.yaml"
