@@ -47,21 +47,30 @@ controller:
   gains:
     # paper, Section IV: k1 = k3 = k6 = k8 = 0.01, k2 = k4 = k7 = "k9" = 0.003; "k9" is a
     # misprint for k5 (Eq. 8 has k1..k8): base X/Y 0.01, base Z 0.003, middle X/Y 0.003,
-    # middle Z 0.01.
-    k1: 0.01
+    # middle Z 0.01. Deviation (issue 11, documented beside Table III in rules/cr3/flc.fz):
+    # with the paper's gains the Z loop is ~10x slower than X/Y (a mm of middle-section cable
+    # moves the tip ~2 mm in Z but ~20 mm in X/Y): a 5 mm Z step takes ~4 s to settle and
+    # z-moving paths lag. Middle Z raised to k6 = k8 = 0.0175 (a 5 mm Z step settles in
+    # ~2.6 s), base X/Y to k1 = k3 = 0.0125 so X/Y stays ahead of the Z block's cross-talk.
+    # Base Z stays small (0.003) as in the paper: raising it speeds Z further but every Z
+    # step then swings the tip sideways by up to 5 mm (the base's bend moves X/Y most).
+    k1: 0.0125
     k2: 0.003
-    k3: 0.01
+    k3: 0.0125
     k4: 0.003
     k5: 0.003
-    k6: 0.01
+    k6: 0.0175
     k7: 0.003
-    k8: 0.01
+    k8: 0.0175
   # paper: "a tiny value" with delta5 < 0 and delta6 < 0 (category I of Table I). 0.02 mm of
   # cable is 0.23 deg of middle-section bending at r = 5 mm: well below the sensor noise.
   delta5_mm: -0.02
   delta6_mm: -0.02
 
 plant:
+  # pcc: the constant-curvature plant (fast tier, sim/plant.py); cosserat: the Cosserat-rod
+  # plant (sim/cosserat_plant.py) with the rod below.
+  model: pcc
   effects:
     elasticity: true
     friction: true
@@ -94,6 +103,36 @@ plant:
     # No load by default; experiments schedule it, e.g.
     # --set 'plant.tip_load.events=[{mass_kg: 0.1, t_on_s: 20, t_off_s: 30}]'
     events: []
+
+# The Cosserat-rod plant's rod (plant.model: cosserat). The paper gives none of these; the
+# values keep the bending stiffness of the PCC plant above (EI ~ 2.7e3 N mm^2 per section).
+rod:
+  backbone:
+    # Not given. The vertebrae of [22] bend about an elastic core; modelled as a NiTi rod
+    # (E = 54 GPa, G = E / 2.6, 6450 kg/m^3, the values TDCR-Modeling uses for NiTi) of
+    # 0.5 mm radius: EI = 2.65e3 N mm^2, stiff in extension and shear like a vertebra chain.
+    youngs_modulus_gpa: 54.0
+    shear_modulus_gpa: 20.77
+    outer_radius_mm: 0.5
+    density_kg_per_m3: 6450.0
+    # paper: the 4 mm silicone rod (payload simulator) in the working channel. Silicone of
+    # E ~ 3 MPa: EI = 3 MPa * pi 2^4 / 4 mm^4 = 38 N mm^2, GJ = 2 * (E / 3) * J: 25 N mm^2;
+    # 1100 kg/m^3 * pi * (2 mm)^2 = 0.0138 kg/m.
+    extra_bending_stiffness_nmm2: 38.0
+    extra_torsion_stiffness_nmm2: 25.0
+    extra_mass_kg_per_m: 0.0138
+  # paper: 12.7 mm outer diameter.
+  disk_radius_mm: 6.35
+  # Not given. Five disks per section (11 mm apart) stand for the vertebrae; 1 g each
+  # (an aluminium vertebra of 12.7 mm x ~3 mm with holes weighs ~0.6 g; two per disk).
+  # One RK4 step per disk (15 steps): the tip is within 0.004 mm of a 10-steps-per-disk
+  # integration even at 100 deg of bending with the 100 g load (far below the 0.15 mm sensor
+  # noise), at half the cost of two.
+  steps_per_disk: 1
+  sections:
+    - {name: base, disks: 5, disk_mass_kg: 0.001}
+    - {name: middle, disks: 5, disk_mass_kg: 0.001}
+    - {name: tip, disks: 5, disk_mass_kg: 0.001}
 
 sensor:
   noise: true

@@ -27,7 +27,11 @@ EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
     "robustness": "fuzzydsl.experiments.robustness",
+    "shape-selection": "fuzzydsl.experiments.shape_selection",
+    "configurations": "fuzzydsl.experiments.configurations",
+    "path-suite": "fuzzydsl.experiments.path_suite",
     "table-v": "fuzzydsl.experiments.table_v",
+    "statics": "fuzzydsl.experiments.statics",
 }
 
 DEFAULT_ROBOT = "robots/cr3.yaml"

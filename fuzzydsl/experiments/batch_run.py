@@ -109,6 +109,10 @@ def _controller(study: Study) -> Any:
 
 def make_plant(robots: list[RobotConfig], seed: int, keys: list[int]) -> Any:
     """The batched plant of ``robots`` with per-robot streams (the model of ``plant.model``)."""
+    if getattr(robots[0].plant, "model", "pcc") == "cosserat":
+        from fuzzydsl.sim.cosserat_plant import CosseratPlant
+
+        return CosseratPlant(robots, seed=seed, stream_keys=keys)
     from fuzzydsl.sim import Plant
 
     return Plant(robots, seed=seed, fast=False, stream_keys=keys)
