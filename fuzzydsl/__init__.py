@@ -35,10 +35,11 @@ def to_text(system: System) -> str:
     return _to_text(system)
 
 
-def load(path: str, resolution: int | None = None, grid: str | None = None) -> System:
+def load(path: str, resolution: int | str | None = None, grid: str | None = None) -> System:
     """Read a system from a file, by extension: ``.fz``, ``.fll``, ``.fis``, ``.fcl``, ``.json``.
 
-    ``resolution``/``grid`` override the integration of formats that do not carry it.
+    ``resolution``/``grid`` override the integration of formats that do not carry it;
+    ``resolution="exact"`` integrates in closed form (``defuzzify centroid exact``).
     """
     from fuzzydsl.interop import load as _load
 

@@ -36,11 +36,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _resolution(text: str) -> int | str:
+    if text == "exact":
+        return text
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number or 'exact', got {text!r}") from None
+
+
 def add_integration_options(p: argparse.ArgumentParser) -> None:
     """``--resolution N --grid G``: override the integration of integral defuzzifiers."""
     p.add_argument(
-        "--resolution", type=int, metavar="N",
-        help="points used by integral defuzzifiers (overrides the file's)",
+        "--resolution", type=_resolution, metavar="N|exact",
+        help="points used by integral defuzzifiers (overrides the file's); 'exact': the "
+             "closed-form integral",
     )
     p.add_argument(
         "--grid", choices=GRIDS,

@@ -93,11 +93,13 @@ def dumps(system: ir.System, ext: str) -> str:
     return _resolve(fmt.writer, fmt, ext, "written")(system)  # type: ignore[no-any-return]
 
 
-def load(path: str | Path, resolution: int | None = None, grid: str | None = None) -> ir.System:
+def load(path: str | Path, resolution: int | str | None = None,
+         grid: str | None = None) -> ir.System:
     """Read a system from ``path`` (format by extension), then apply the integration override.
 
     ``resolution`` (>= 1) and ``grid`` (``midpoint`` or ``linspace``), when given, replace
-    those of every integral defuzzifier (centroid, bisector, smallest/largest/mean of maximum).
+    those of every integral defuzzifier (centroid, bisector, smallest/largest/mean of maximum);
+    ``resolution="exact"`` integrates in closed form instead (:mod:`fuzzydsl.semantics.exact`).
     """
     ext, fmt = format_for(path)
     _check_integration(resolution, grid)
@@ -122,7 +124,9 @@ def save(system: ir.System, path: str | Path) -> None:
         raise FzError(f"cannot write file: {err.strerror or err}", Span(str(path))) from None
 
 
-def _check_integration(resolution: int | None, grid: str | None) -> None:
+def _check_integration(resolution: int | str | None, grid: str | None) -> None:
+    if resolution == "exact":
+        return
     if resolution is not None and (isinstance(resolution, bool) or not isinstance(resolution, int)
                                    or resolution < 1):
         raise FzError(f"resolution must be a positive integer, got {resolution!r}")
@@ -131,11 +135,13 @@ def _check_integration(resolution: int | None, grid: str | None) -> None:
 
 
 def with_integration(
-    system: ir.System, resolution: int | None = None, grid: str | None = None
+    system: ir.System, resolution: int | str | None = None, grid: str | None = None
 ) -> ir.System:
     """The system with ``resolution``/``grid`` (where not None) set on every integral
     defuzzifier; other defuzzifiers are left alone."""
     _check_integration(resolution, grid)
+    if resolution == "exact":  # closed form: no resolution, the "exact" grid
+        resolution, grid = None, "exact"
     if resolution is None and grid is None:
         return system
     outputs = []
@@ -144,7 +150,8 @@ def with_integration(
         if d is not None and d.kind in INTEGRAL_DEFUZZIFIERS:
             d = replace(
                 d,
-                resolution=d.resolution if resolution is None else resolution,
+                resolution=(None if grid == "exact" else
+                            d.resolution if resolution is None else resolution),
                 grid=d.grid if grid is None else grid,
             )
             v = replace(v, defuzzifier=d)

@@ -141,7 +141,8 @@ DEFUZZIFIER_ALIASES: dict[str, str] = {
     "wtsum": "weighted_sum",
 }
 WEIGHTINGS: tuple[str, ...] = ("automatic", "takagi_sugeno", "tsukamoto")
-GRIDS: tuple[str, ...] = ("midpoint", "linspace")
+#: ``exact``: no grid, the closed-form integral (fuzzydsl.semantics.exact)
+GRIDS: tuple[str, ...] = ("midpoint", "linspace", "exact")
 DEFAULT_RESOLUTION = 1000  # fuzzylite's default
 
 ACTIVATIONS: tuple[str, ...] = (

@@ -88,7 +88,9 @@ def defuzzifier_text(d: ir.Defuzzifier) -> str:
     text = d.kind
     if d.resolution is not None:
         text += f" resolution {d.resolution}"
-    if d.grid is not None:
+    if d.grid == "exact":
+        text += " exact"
+    elif d.grid is not None:
         text += f" grid {d.grid}"
     if d.weighting is not None:
         text += f" weighting {d.weighting}"

@@ -200,6 +200,9 @@ class FzTransformer(Transformer_NonRecursive):
         name = str(c[0])
         return _Setting("grid", canonical(name, GRIDS) or name, self._span(meta))
 
+    def exact(self, meta: Meta, c: list[Token]) -> _Setting:
+        return _Setting("grid", "exact", self._span(meta))
+
     def weighting(self, meta: Meta, c: list[Token]) -> _Setting:
         name = str(c[0])
         return _Setting("weighting", canonical(name, WEIGHTINGS) or name, self._span(meta))

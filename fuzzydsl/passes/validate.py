@@ -152,6 +152,9 @@ class _Checker:
                 if not integral:
                     self.report(f"output '{o.name}': grid is for integral defuzzifiers only",
                                 d.span or o.span)
+                elif d.grid == "exact" and d.resolution is not None:
+                    self.report(f"output '{o.name}': an exact integral has no resolution",
+                                d.span or o.span)
                 elif d.grid == "linspace" and d.resolution is not None and d.resolution < 2:
                     self.report(f"output '{o.name}': a linspace grid needs resolution >= 2",
                                 d.span or o.span)

@@ -216,7 +216,15 @@ class ReferenceEvaluator:
         if dfz is None:
             raise FzError(f"output '{o.name}' has no defuzzifier", o.span)
         acts = r.fuzzy[o.name]
-        if is_integral(o):
+        if is_integral(o) and dfz.grid == "exact":
+            from fuzzydsl.semantics import exact
+
+            imps = [str(a.implication) for a in acts]
+            form = exact.lower(o, imps)
+            D = np.array([[_num(a.degree) for a in acts]])
+            value = float(exact.defuzzify(form, dfz.kind, [o.terms.index(a.term) for a in acts],
+                                          imps, str(o.aggregation), D)[0]) if acts else np.nan
+        elif is_integral(o):
             x = dz.grid(o.minimum, o.maximum, dfz.resolution, dfz.grid)
             y = np.zeros_like(x)
             if acts:

@@ -165,6 +165,11 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
     for s in o.slots:
         if s.implication is None:
             raise FzError(f"a rule block implying '{var.name}' has no implication", var.span)
+    if dfz.grid == "exact":
+        from fuzzydsl.backends.c.exact import emit_exact
+
+        emit_exact(em, o, v)
+        return
     res = DEFAULT_RESOLUTION if dfz.resolution is None else int(dfz.resolution)
     if res < 1:
         raise FzError(f"output '{var.name}': resolution must be at least 1", dfz.span)

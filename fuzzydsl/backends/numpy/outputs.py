@@ -22,7 +22,7 @@ from fuzzydsl.backends.numpy.centroid import AnalyticCentroid
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.semantics import defuzzifiers as dz
-from fuzzydsl.semantics import functions
+from fuzzydsl.semantics import exact, functions
 from fuzzydsl.semantics.kinds import infer_weighting, is_integral
 from fuzzydsl.semantics.norms import SNORMS, TNORMS, unbounded_sum
 from fuzzydsl.semantics.terms import INVERSES, SHAPES, discrete, discrete_points, term_membership
@@ -77,6 +77,7 @@ class OutputPlan:
     M_slots: Array | None = None  # (K, res) the static membership of each slot's term
     slot_impls: list[tuple[Any, Array]] = field(default_factory=list)  # (I, its slots)
     defuzzify: Any = None
+    exact_form: Any = None  # fuzzydsl.semantics.exact.ExactForm of an exact integral
     # weighted
     weighting: str = "automatic"
     group_terms: Array | None = None  # distinct terms in first-slot order
@@ -118,7 +119,12 @@ class OutputPlan:
         assert d is not None
         self.defuzzify = dz.INTEGRAL[d.kind].raw  # type: ignore[attr-defined]
         self.is_centroid = d.kind == "centroid"
-        self.x = dz.grid(o.minimum, o.maximum, d.resolution, d.grid)
+        if d.grid == "exact":
+            # closed form; the sampled machinery below stays for captured sets (plots)
+            self.exact_form = exact.lower(o, [str(s.implication) for s in self.slots])
+            self.x = dz.grid(o.minimum, o.maximum)
+        else:
+            self.x = dz.grid(o.minimum, o.maximum, d.resolution, d.grid)
         self.x_col = self.x[None, :]
         if self.slots and o.aggregation is None:
             raise FzError(f"output '{o.name}' has an integral defuzzifier but no aggregation",
@@ -174,6 +180,9 @@ class OutputPlan:
                 impl = next(iter(by_impl))
                 self.analytic = AnalyticCentroid.build(self.x, M[self.impl_groups[0].terms], impl)
 
+        if self.exact_form is not None:
+            self.fast, self.analytic, self.impl_groups = False, None, []
+
     def _finish_weighted(self) -> None:
         o = self.var
         d = o.defuzzifier
@@ -223,6 +232,12 @@ class OutputPlan:
             if capture is not None and self.integral:
                 capture[self.var.name] = (self.x, np.zeros((n, self.x.size)))  # type: ignore
             return np.full(n, np.nan)
+        if self.exact_form is not None and capture is None:
+            Dz = D if mask is None else np.where(mask, D, 0.0)  # untriggered: degree 0
+            return exact.defuzzify(self.exact_form, self.var.defuzzifier.kind,  # type: ignore
+                                   [s.term for s in self.slots],
+                                   [str(s.implication) for s in self.slots],
+                                   str(self.var.aggregation), Dz)
         if self.integral:
             step = max(1, _CACHE_ELEMENTS // self.x.size)  # type: ignore[union-attr]
             if n <= step or capture is not None or (self.analytic is not None and self.fast):

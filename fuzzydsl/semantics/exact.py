@@ -1,0 +1,429 @@
+r"""Exact (closed-form) integral defuzzification: ``defuzzify centroid exact``.
+
+The sampled defuzzifiers approximate integrals of the aggregated set
+:math:`y(x) = S_k I(d_k, \mu_k(x))` on a grid. Here they are computed without sampling,
+for the terms whose membership is a polynomial of degree <= 2 between fixed breakpoints
+(:data:`PIECEWISE_POLYNOMIAL`: triangle, trapezoid, rectangle, ramp, s/z-shape, Π-shape with
+non-overlapping flanks, binary, constant, discrete) and for
+
+* implication ``minimum`` (clip), ``algebraic_product`` (scale), ``bounded_difference``;
+* aggregation ``maximum`` or ``unbounded_sum``.
+
+The lowered form (:func:`lower`, shared by the NumPy backend and the C emitter) cuts the
+output range at every breakpoint of every term into *pieces*; on a piece each term is a
+quadratic ``c0 + c1 t + c2 t^2`` in the local coordinate ``t = x - lo``. At run time each
+piece is cut further where the aggregated set changes formula: where a clipped term meets its
+degree (``mu_k = d_k``; ``mu_k = 1 - d_k`` for the bounded difference) and, for ``maximum``,
+where two implied sets cross (every pair of their branches). Those points are roots of
+quadratics (closed form, :func:`quadratic_roots`). Between consecutive cut points ``y`` is a
+single polynomial of degree <= 2, so the two-point Gauss–Legendre rule integrates ``y`` and
+``x y`` (degree <= 3) exactly: the only error is floating-point rounding (relative ~1e-15 of
+the range for the centroid). Cut points that are not real changes of formula are harmless.
+
+Bisector: the point where the cumulative area is half the total, solved inside its sub-interval
+by bisection on the exact local integral (to the last bit of the sub-interval). Maxima:
+the maximum of each sub-interval's quadratic (ends or vertex); the smallest/largest point where
+it is attained, and for the mean the measure-weighted mean of the maximal set (the mean of its
+points when it has no length). Within ``1e-12`` of the maximum counts as maximal.
+
+Outside these conditions (Gaussian, bell, sigmoid, cosine... terms; algebraic/bounded sums;
+function terms; infinite ranges) :func:`lower` raises :class:`FzError` saying why: those
+integrals have no closed form here, use a resolution.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzydsl.errors import FzError
+from fuzzydsl.ir import nodes as ir
+from fuzzydsl.semantics.terms import discrete_points, term_membership
+
+Array = np.ndarray
+
+#: term kinds with polynomial pieces of degree <= 2, and that degree
+PIECEWISE_POLYNOMIAL: dict[str, int] = {
+    "triangle": 1, "trapezoid": 1, "rectangle": 0, "ramp": 1, "binary": 0, "constant": 0,
+    "discrete": 1, "s_shape": 2, "z_shape": 2, "pi_shape": 2,
+}
+EXACT_IMPLICATIONS = ("minimum", "algebraic_product", "bounded_difference")
+EXACT_AGGREGATIONS = ("maximum", "unbounded_sum")
+#: two-point Gauss-Legendre nodes on [0, 1] (weights 1/2 each): exact for degree <= 3
+GL2 = (0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0))
+#: relative tolerance of "equal to the maximum" for the maxima defuzzifiers
+MAX_TOL = 1e-12
+
+
+def breakpoints(term: ir.Term) -> list[float]:
+    """Where the term's formula changes (may lie outside the output range)."""
+    k, p = term.kind, [float(v) for v in term.params]
+    if k in ("triangle", "trapezoid", "rectangle", "ramp"):
+        return p
+    if k in ("s_shape", "z_shape"):
+        return [p[0], 0.5 * (p[0] + p[1]), p[1]]
+    if k == "pi_shape":
+        bl, tl, tr, br = p
+        return [bl, 0.5 * (bl + tl), tl, tr, 0.5 * (tr + br), br]
+    if k == "binary":
+        return [p[0]]
+    if k == "discrete":
+        return [float(v) for v in discrete_points(term.params)[0]]
+    return []
+
+
+@dataclass(frozen=True)
+class Piece:
+    """``[lo, hi]`` of the output range with each term's quadratic in ``t = x - lo``.
+
+    ``coef[j]`` = ``(c0, c1, c2)`` of term ``j`` (the output's term order); ``zero[j]``: the
+    term is 0 on the whole piece.
+    """
+
+    lo: float
+    hi: float
+    coef: tuple[tuple[float, float, float], ...]
+    zero: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class ExactForm:
+    """The lowered form of an output for exact integration."""
+
+    minimum: float
+    maximum: float
+    pieces: tuple[Piece, ...]
+    terms: tuple[str, ...]
+
+
+def _why_not(o: ir.OutputVariable, implications: Sequence[str]) -> str | None:
+    if not (math.isfinite(o.minimum) and math.isfinite(o.maximum) and o.minimum < o.maximum):
+        return "its range is not finite and increasing"
+    if o.aggregation not in EXACT_AGGREGATIONS:
+        return (f"aggregation '{o.aggregation}' (exact integration supports "
+                f"{', '.join(EXACT_AGGREGATIONS)})")
+    for imp in implications:
+        if imp not in EXACT_IMPLICATIONS:
+            return (f"implication '{imp}' (exact integration supports "
+                    f"{', '.join(EXACT_IMPLICATIONS)})")
+    for t in o.terms:
+        if t.kind not in PIECEWISE_POLYNOMIAL:
+            return f"term '{t.name}' is a {t.kind}, not piecewise polynomial (no closed form)"
+        if t.kind == "pi_shape" and float(t.params[1]) > float(t.params[2]):
+            return f"term '{t.name}': a pi_shape whose flanks overlap is of degree 4"
+        if not all(math.isfinite(float(v)) or t.kind in ("triangle", "trapezoid")
+                   for v in t.params):
+            return f"term '{t.name}' has infinite parameters"
+    return None
+
+
+def _fit(term: ir.Term, lo: float, hi: float) -> tuple[float, float, float]:
+    """The term's quadratic on ``[lo, hi]`` in ``t = x - lo``, interpolated at interior
+    points (so a jump at an end does not matter), checked at two more."""
+    deg = PIECEWISE_POLYNOMIAL[term.kind]
+    h = hi - lo
+    ts = np.array([0.25, 0.5, 0.75]) * h
+    with np.errstate(all="ignore"):
+        mu = np.asarray(term_membership(term, lo + ts), dtype=float).reshape(-1)
+        if mu.size == 1:
+            mu = np.repeat(mu, 3)
+    if not np.all(np.isfinite(mu)):
+        raise FzError(f"term '{term.name}' is not finite on [{lo!r}, {hi!r}]", term.span)
+    if deg == 0:
+        c = (float(mu[1]), 0.0, 0.0)
+    elif deg == 1:
+        c1 = (mu[2] - mu[0]) / (ts[2] - ts[0])
+        c = (float(mu[1] - c1 * ts[1]), float(c1), 0.0)
+    else:
+        # Newton form through the three points, expanded
+        d1 = (mu[1] - mu[0]) / (ts[1] - ts[0])
+        d2 = (mu[2] - mu[1]) / (ts[2] - ts[1])
+        c2 = (d2 - d1) / (ts[2] - ts[0])
+        c1 = d1 - c2 * (ts[0] + ts[1])
+        c0 = mu[0] - c1 * ts[0] - c2 * ts[0] ** 2
+        c = (float(c0), float(c1), float(c2))
+    check = np.array([0.1, 0.9]) * h
+    with np.errstate(all="ignore"):
+        want = np.asarray(term_membership(term, lo + check), dtype=float).reshape(-1)
+    got = c[0] + c[1] * check + c[2] * check ** 2
+    scale = 1.0 + float(np.max(np.abs(mu)))
+    if not np.all(np.abs(got - want) <= 1e-9 * scale):
+        raise FzError(f"term '{term.name}' is not a polynomial of degree {deg} on "
+                      f"[{lo!r}, {hi!r}]", term.span)
+    return c
+
+
+def lower(o: ir.OutputVariable, implications: Sequence[str]) -> ExactForm:
+    """The pieces of output ``o`` for exact integration (``implications``: those of the rule
+    blocks that conclude on it). Raises :class:`FzError` where no closed form applies."""
+    why = _why_not(o, implications)
+    if why is not None:
+        raise FzError(f"output '{o.name}' cannot be integrated exactly: {why}",
+                      (o.defuzzifier.span if o.defuzzifier else None) or o.span,
+                      hint="use a resolution instead of 'exact'")
+    lo, hi = float(o.minimum), float(o.maximum)
+    cuts = {lo, hi}
+    for t in o.terms:
+        cuts.update(b for b in breakpoints(t) if lo < b < hi)
+    edges = sorted(cuts)
+    pieces = []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        if not b > a:
+            continue
+        coef = tuple(_fit(t, a, b) for t in o.terms)
+        zero = tuple(c == (0.0, 0.0, 0.0) for c in coef)
+        pieces.append(Piece(a, b, coef, zero))
+    return ExactForm(lo, hi, tuple(pieces), tuple(t.name for t in o.terms))
+
+
+# ------------------------------------------------------------------ run time (NumPy)
+
+
+def quadratic_roots(c0: Array, c1: Array, c2: Array, h: float) -> tuple[Array, Array]:
+    """The roots of ``c0 + c1 t + c2 t^2`` strictly inside ``(0, h)``, NaN where none (two
+    per row; a linear or constant polynomial has at most one). Cancellation-free form."""
+    with np.errstate(all="ignore"):
+        c0, c1, c2 = np.broadcast_arrays(*(np.asarray(c, dtype=float) for c in (c0, c1, c2)))
+        lin = c2 == 0.0
+        r_lin = np.where(c1 != 0.0, -c0 / c1, np.nan)
+        disc = c1 * c1 - 4.0 * c2 * c0
+        sq = np.sqrt(np.where(disc >= 0.0, disc, np.nan))
+        q = -0.5 * (c1 + np.where(c1 >= 0.0, sq, -sq))
+        r1 = np.where(lin, r_lin, q / c2)
+        r2 = np.where(lin, np.nan, np.where(q != 0.0, c0 / q, np.nan))
+        ok1 = (r1 > 0.0) & (r1 < h)
+        ok2 = (r2 > 0.0) & (r2 < h)
+    return np.where(ok1, r1, np.nan), np.where(ok2, r2, np.nan)
+
+
+def _branches(imp: str, d: Array) -> list[tuple[Array, Array]]:
+    """The implied set ``I(d, mu)`` as branches ``alpha + beta mu`` (it is one of them)."""
+    if imp == "minimum":
+        return [(d, np.zeros_like(d)), (np.zeros_like(d), np.ones_like(d))]
+    if imp == "algebraic_product":
+        return [(np.zeros_like(d), d)]
+    return [(d - 1.0, np.ones_like(d))]  # bounded_difference: max(0, d + mu - 1)
+
+
+def _implied(imp: str, d: Array, mu: Array) -> Array:
+    if imp == "minimum":
+        return np.minimum(d, mu)
+    if imp == "algebraic_product":
+        return d * mu
+    return np.maximum(0.0, d + mu - 1.0)
+
+
+def active(form: ExactForm, piece: Piece, terms: Sequence[int], aggregation: str,
+           implications: Sequence[str]) -> list[int]:
+    """Activations (indices into ``terms``) that can change ``y`` on the piece: all, except
+    for ``maximum`` with ``minimum``/``algebraic_product``, where a term that is 0 on the piece
+    gives ``I(d, 0) <= 0`` and changes nothing (the aggregation starts from 0)."""
+    skip = aggregation == "maximum"
+    return [a for a, t in enumerate(terms)
+            if not (skip and piece.zero[t] and implications[a] != "bounded_difference")]
+
+
+def cut_points(piece: Piece, terms: Sequence[int], implications: Sequence[str],
+               aggregation: str, D: Array, acts: Sequence[int]) -> Array:
+    """``(N, K)`` candidate points ``t`` in ``(0, h)`` where ``y`` may change formula
+    (NaN: none), unsorted."""
+    h = piece.hi - piece.lo
+    cols: list[Array] = []
+    for a in acts:
+        c0, c1, c2 = piece.coef[terms[a]]
+        imp = implications[a]
+        if imp == "minimum":
+            cols += quadratic_roots(c0 - D[:, a], c1, c2, h)
+        elif imp == "bounded_difference":
+            cols += quadratic_roots(c0 - (1.0 - D[:, a]), c1, c2, h)
+    if aggregation == "maximum":
+        for i, a in enumerate(acts):
+            for b in acts[i + 1:]:
+                if terms[a] == terms[b] and implications[a] == implications[b]:
+                    continue
+                ca, cb = piece.coef[terms[a]], piece.coef[terms[b]]
+                for al_a, be_a in _branches(implications[a], D[:, a]):
+                    for al_b, be_b in _branches(implications[b], D[:, b]):
+                        e0 = al_a - al_b + be_a * ca[0] - be_b * cb[0]
+                        e1 = be_a * ca[1] - be_b * cb[1]
+                        e2 = be_a * ca[2] - be_b * cb[2]
+                        cols += quadratic_roots(e0, e1, e2, h)
+    n = D.shape[0]
+    return np.stack(cols, axis=1) if cols else np.empty((n, 0))
+
+
+def y_at(piece: Piece, terms: Sequence[int], implications: Sequence[str], aggregation: str,
+         D: Array, acts: Sequence[int], t: Array) -> Array:
+    """The aggregated set at local points ``t`` (``(N, ...)``)."""
+    y = np.zeros(t.shape)
+    ext = (slice(None),) + (None,) * (t.ndim - 1)
+    for a in acts:
+        c0, c1, c2 = piece.coef[terms[a]]
+        mu = c0 + t * (c1 + t * c2)
+        v = _implied(implications[a], D[:, a][ext], mu)
+        y = np.maximum(y, v) if aggregation == "maximum" else y + v
+    return y
+
+
+@dataclass
+class Cells:
+    """Every row's sub-intervals ``[x0, x1]`` (``(N, S)``, global x, zero-length padding) and
+    the set there: ``area``, ``moment`` (of ``x``) and the quadratic of ``y`` in
+    ``s = x - x0`` (``q0, q1, q2``)."""
+
+    x0: Array
+    x1: Array
+    area: Array
+    moment: Array
+    q: tuple[Array, Array, Array]
+
+
+def cells(form: ExactForm, terms: Sequence[int], implications: Sequence[str],
+          aggregation: str, D: Array) -> Cells:
+    """Cut every piece at its run-time points and integrate each sub-interval exactly.
+
+    ``terms[a]``: the output term index of activation ``a`` (column ``a`` of ``D``, its
+    triggered degree: 0 when not triggered)."""
+    D = np.atleast_2d(np.asarray(D, dtype=float))
+    n = D.shape[0]
+    parts: dict[str, list[Array]] = {k: [] for k in ("x0", "x1", "area", "moment",
+                                                     "q0", "q1", "q2")}
+    for piece in form.pieces:
+        acts = active(form, piece, terms, aggregation, implications)
+        h = piece.hi - piece.lo
+        if not acts:
+            continue
+        cuts = cut_points(piece, terms, implications, aggregation, D, acts)
+        cuts = np.sort(np.where(np.isnan(cuts), h, cuts), axis=1)
+        edges = np.concatenate([np.zeros((n, 1)), cuts, np.full((n, 1), h)], axis=1)
+        u0, u1 = edges[:, :-1], edges[:, 1:]
+        w = u1 - u0
+        nodes = np.stack([u0 + g * w for g in GL2], axis=-1)
+        yv = y_at(piece, terms, implications, aggregation, D, acts, nodes)
+        area = 0.5 * w * yv.sum(axis=-1)
+        moment = 0.5 * w * ((piece.lo + nodes) * yv).sum(axis=-1)
+        # the quadratic of y on each cell from three interior points (max/bisector)
+        s3 = np.stack([0.25 * w, 0.5 * w, 0.75 * w], axis=-1)
+        y3 = y_at(piece, terms, implications, aggregation, D, acts, u0[..., None] + s3)
+        with np.errstate(all="ignore"):
+            qw = np.where(w > 0, w, 1.0)
+            q2 = 8.0 * (y3[..., 0] - 2.0 * y3[..., 1] + y3[..., 2]) / (qw * qw)
+            q1 = 2.0 * (y3[..., 2] - y3[..., 0]) / qw - q2 * qw
+            q0 = y3[..., 1] - q1 * 0.5 * qw - q2 * 0.25 * qw * qw
+        for k, v in (("x0", piece.lo + u0), ("x1", piece.lo + u1), ("area", area),
+                     ("moment", moment), ("q0", q0), ("q1", q1), ("q2", q2)):
+            parts[k].append(v)
+    if not parts["x0"]:
+        z = np.zeros((n, 0))
+        return Cells(z, z, z, z, (z, z, z))
+    cat = {k: np.concatenate(v, axis=1) for k, v in parts.items()}
+    return Cells(cat["x0"], cat["x1"], cat["area"], cat["moment"],
+                 (cat["q0"], cat["q1"], cat["q2"]))
+
+
+def centroid(c: Cells) -> Array:
+    r""":math:`\int x y / \int y` (NaN where the set is empty)."""
+    with np.errstate(all="ignore"):
+        den = c.area.sum(axis=1)
+        return np.where(den > 0.0, c.moment.sum(axis=1) / den, np.nan)
+
+
+def bisector(c: Cells) -> Array:
+    """The x where the area to its left is half the total."""
+    n = c.area.shape[0]
+    out = np.full(n, np.nan)
+    for r in range(n):
+        tot = c.area[r].sum()
+        if not tot > 0.0:
+            continue
+        cum = np.cumsum(c.area[r])
+        k = int(np.searchsorted(cum, 0.5 * tot))
+        k = min(k, len(cum) - 1)
+        need = 0.5 * tot - (cum[k] - c.area[r, k])
+        q0, q1, q2 = c.q[0][r, k], c.q[1][r, k], c.q[2][r, k]
+        lo, hi = 0.0, c.x1[r, k] - c.x0[r, k]
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if not lo < mid < hi:
+                break
+            part = mid * (q0 + mid * (q1 / 2.0 + mid * q2 / 3.0))
+            if part < need:
+                lo = mid
+            else:
+                hi = mid
+        out[r] = c.x0[r, k] + 0.5 * (lo + hi)
+    return out
+
+
+def _maxima(c: Cells) -> tuple[Array, Array, Array, Array]:
+    """Per row: the maximum and, per cell, the start/end of the maximal set there and its
+    length (a point: start == end)."""
+    q0, q1, q2 = c.q
+    w = c.x1 - c.x0
+    with np.errstate(all="ignore"):
+        cand = [np.zeros_like(w), w]
+        v = np.where(q2 < 0.0, -q1 / (2.0 * q2), np.nan)
+        cand.append(np.where((v > 0) & (v < w), v, np.nan))
+        vals = [q0 + s * (q1 + s * q2) for s in cand]
+        stack = np.stack(vals, axis=-1)
+        stack = np.where(w[..., None] > 0, stack, -np.inf)
+        cell_max = np.nanmax(np.where(np.isnan(stack), -np.inf, stack), axis=-1)
+        top = cell_max.max(axis=1, initial=-np.inf)
+        tol = MAX_TOL * np.maximum(np.abs(top), 1e-300)
+        hit = cell_max >= (top - tol)[:, None]
+        flat = hit & (np.abs(q1) * w + np.abs(q2) * w * w <= tol[:, None])
+        # where a non-flat cell attains the top: the first candidate that does
+        at = np.full(w.shape, np.nan)
+        for s, val in zip(cand, vals, strict=True):
+            at = np.where(np.isnan(at) & (val >= (top - tol)[:, None]), s, at)
+        start = np.where(flat, c.x0, c.x0 + at)
+        end = np.where(flat, c.x1, c.x0 + at)
+        start = np.where(hit, start, np.nan)
+        end = np.where(hit, end, np.nan)
+    return top, start, end, np.where(hit & flat, w, 0.0)
+
+
+def smallest_of_maximum(c: Cells) -> Array:
+    top, start, _, _ = _maxima(c)
+    with np.errstate(all="ignore"):
+        v = np.nanmin(np.where(np.isnan(start), np.inf, start), axis=1, initial=np.inf)
+    return np.where(top > 0.0, v, np.nan)
+
+
+def largest_of_maximum(c: Cells) -> Array:
+    top, _, end, _ = _maxima(c)
+    with np.errstate(all="ignore"):
+        v = np.nanmax(np.where(np.isnan(end), -np.inf, end), axis=1, initial=-np.inf)
+    return np.where(top > 0.0, v, np.nan)
+
+
+def mean_of_maximum(c: Cells) -> Array:
+    top, start, end, length = _maxima(c)
+    with np.errstate(all="ignore"):
+        tot = length.sum(axis=1)
+        mid = 0.5 * (np.nan_to_num(start) + np.nan_to_num(end))
+        weighted = (length * mid).sum(axis=1) / tot
+        hits = ~np.isnan(start)
+        points = np.where(hits, mid, 0.0).sum(axis=1) / hits.sum(axis=1)
+        v = np.where(tot > 0.0, weighted, points)
+    return np.where(top > 0.0, v, np.nan)
+
+
+EXACT = {
+    "centroid": centroid,
+    "bisector": bisector,
+    "smallest_of_maximum": smallest_of_maximum,
+    "largest_of_maximum": largest_of_maximum,
+    "mean_of_maximum": mean_of_maximum,
+}
+
+
+def defuzzify(form: ExactForm, kind: str, terms: Sequence[int], implications: Sequence[str],
+              aggregation: str, D: Array) -> Array:
+    """The exact value of defuzzifier ``kind`` per row of ``D`` (``(N, A)`` triggered
+    degrees, 0 where not triggered)."""
+    D = np.atleast_2d(np.asarray(D, dtype=float))
+    return EXACT[kind](cells(form, terms, implications, aggregation, D))
