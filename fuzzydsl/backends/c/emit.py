@@ -471,6 +471,32 @@ def _c_comment(text: str) -> str:
                    for c in text)
 
 
+def _drop_unused(body: list[str], members: list[str], real: str
+                 ) -> tuple[list[str], list[str]]:
+    """Leave out ``const`` locals nothing reads (a grid point whose terms are all tabulated,
+    a degree whose rule's consequent is disabled...): they would fail ``-Wunused-variable``.
+    The initialisers are side-effect free, so this changes no value."""
+    import re
+
+    decl = re.compile(r"^\s*const " + re.escape(real) + r" ([A-Za-z_][A-Za-z_0-9]*)(\[\d+\])? = ")
+    lines = [("m", x) for x in members] + [("b", x) for x in body]
+    while True:
+        text = "\n".join(x for _, x in lines)
+        counts: dict[str, int] = {}
+        for tok in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
+            counts[tok] = counts.get(tok, 0) + 1
+        keep = []
+        for where, x in lines:
+            m = decl.match(x)
+            if m and counts.get(m.group(1), 0) == 1 and x.rstrip().endswith(";"):
+                continue
+            keep.append((where, x))
+        if len(keep) == len(lines):
+            break
+        lines = keep
+    return [x for w, x in lines if w == "b"], [x for w, x in lines if w == "m"]
+
+
 def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             tables: str = "auto") -> dict[str, Any]:
     """The template view of ``system`` for C type ``real`` and name ``prefix``; ``tables``
@@ -491,7 +517,6 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             em.block(b)
     for o in em.outs.values():
         em.output(o)
-    body = em.lines
     inputs_decl = []
     for i, v in enumerate(system.inputs):
         if i not in em.used_inputs:
@@ -501,6 +526,15 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         else:
             e = f"in[{i}]"
         inputs_decl.append(f"    const {names.real} x{i} = {e};")
+    body, prologue = _drop_unused(em.lines, inputs_decl + em.membership_lines, names.real)
+    # helpers and tables only the dropped lines called are left out too
+    text = "\n".join(body + prologue)
+    deps = {"pi_shape": ("s_curve", "z_curve"), "s_shape": ("s_curve",),
+            "z_shape": ("z_curve",), "sigmoid_difference": ("logistic",),
+            "sigmoid_product": ("logistic",), "interp": ("lerp",)}
+    used = {h for h in em.x.used if names.helper(h) in text}
+    for h in list(used):
+        used.update(deps.get(h, ()))
     in_parts = unique_macro_parts(system.input_names)
     out_parts = unique_macro_parts(system.output_names)
     helper_names = {h: names.helper(h) for h in em.x.used}
@@ -520,11 +554,11 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             {"index": j, "macro": names.output_macro(p), "name": o.name}
             for j, (o, p) in enumerate(zip(system.outputs, out_parts, strict=True))
         ],
-        "uses_in": bool(em.used_inputs),
-        "prologue": inputs_decl + em.membership_lines,
+        "uses_in": any("in[" in line for line in prologue),
+        "prologue": prologue,
         "body": body,
-        "used": sorted(em.x.used),
-        "tables": [{"name": n, "literals": v} for n, v in em.x.tables],
+        "used": sorted(used),
+        "tables": [{"name": n, "literals": v} for n, v in em.x.tables if n in text],
         "H": helper_names,
         "nan": nan,
         "lit": r.lit,

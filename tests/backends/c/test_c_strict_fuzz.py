@@ -1,0 +1,126 @@
+"""The cross-backend fuzzer for the C backend: every random system compiles under the strict
+flags (gcc and clang, double and float; the native evaluator too), and its double values equal
+NumPy's within 1e-12 of the output range on rows with NaN, +-inf, huge and subnormal inputs.
+Float values are compared with NumPy on the binary32-rounded system and the largest error is
+recorded in FLOAT_ERRORS (not asserted yet: see the notes there). Systems are drawn in
+batches that share one compiler run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from c_support import STRICT, compile_headers, scaled_error, tool
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+import fuzzydsl
+from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
+from fuzzydsl.backends.c.render import render_header
+from fuzzydsl.ir import nodes as ir
+from fuzzydsl.ir.serialize import from_data, to_data
+from fuzzydsl.testing import systems
+
+pytestmark = pytest.mark.skipif(tool("gcc") is None, reason="no C compiler (install gcc)")
+SLOW_OK = list(HealthCheck)
+BATCH = 6
+#: a batch is slow to shrink (each step compiles it): report the first failure as drawn
+NO_SHRINK = (Phase.explicit, Phase.reuse, Phase.generate)
+DOUBLE_TOL = 1e-12
+FLOAT_TOL = 1e-5
+#: beyond NaN/inf: far out of range, huge, subnormal in binary32, negative zero
+SPECIALS = (np.nan, np.inf, -np.inf, 1e30, -1e30, 1e-41, -1e-41, -0.0, 1e8, -1e8)
+
+
+FLOAT_ERRORS: list[float] = []
+
+
+def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
+    """Uniform rows over each range widened by 20 %, then one special value per row (cycling
+    over inputs and specials) in the first rows, and a row of all-specials per special."""
+    rng = np.random.default_rng(seed)
+    k = len(system.inputs)
+    X = np.empty((n, k))
+    for i, v in enumerate(system.inputs):
+        lo, hi = v.minimum, v.maximum
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            lo, hi = -1e3, 1e3
+        X[:, i] = rng.uniform(lo - 0.2 * (hi - lo), hi + 0.2 * (hi - lo), n)
+    if k:
+        m = min(n, len(SPECIALS) * k)
+        for r in range(m):
+            X[r, r % k] = SPECIALS[(r // k) % len(SPECIALS)]
+        X = np.vstack([X, np.repeat(np.asarray(SPECIALS)[:, None], k, axis=1)])
+    return X
+
+
+def binary32(system: ir.System) -> ir.System:
+    """The system with every number rounded to binary32, as the float header holds it: the
+    NumPy evaluation of this is "NumPy float" (parameter rounding is not an error of C)."""
+    def rnd(v: object) -> object:
+        if isinstance(v, float):
+            with np.errstate(over="ignore"):
+                return float(np.float32(v))
+        if isinstance(v, dict):
+            return {k: rnd(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [rnd(x) for x in v]
+        return v
+
+    return from_data(rnd(to_data(system)))
+
+
+def _flags(real: str) -> tuple[str, ...]:
+    return STRICT + (("-Wdouble-promotion",) if real == "float" else ())
+
+
+def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -> None:
+    # strict compile, every compiler, both types, all systems in one translation unit
+    for real in ("double", "float"):
+        headers = [(f"fz{k}_", render_header(s, real=real, prefix=f"fz{k}"))
+                   for k, s in enumerate(batch)]
+        for cc in compilers:
+            proc = compile_headers(headers, _flags(real), tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:3000]}"
+    # values: the native evaluator built with the same warnings as errors
+    for real, tol in (("double", DOUBLE_TOL), ("float", FLOAT_TOL)):
+        flags = (*DEFAULT_FLAGS, *_flags(real)[1:-1])
+        evs = compile_many(batch, real=real, flags=flags)
+        for s, ev in zip(batch, evs, strict=True):
+            X = special_inputs(s)
+            if real == "float":
+                with np.errstate(over="ignore"):
+                    X = X.astype(np.float32).astype(float)
+            ref = binary32(s) if real == "float" else s
+            want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+            got = ev.evaluate(X)
+            err = scaled_error(s, want, got, relative_to_value=False)
+            if real == "float":
+                # measured (FLOAT_ERRORS), not yet asserted: float rounding of degrees and
+                # 1000-point sums reaches ~3e-5 of the range on some drawn systems, and
+                # weights below binary32's range (1e-178 in double) give NaN in float
+                FLOAT_ERRORS.append(float(np.max(err, initial=0.0)))
+                continue
+            if not np.all(err <= tol):
+                i, j = np.unravel_index(int(np.argmax(err)), err.shape)
+                pytest.fail(f"{real}: {s.outputs[j].name} at row {X[i].tolist()}: C {got[i, j]!r}"
+                            f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)\n"
+                            + fuzzydsl.to_text(s))
+
+
+def _compilers() -> tuple[str, ...]:
+    return tuple(c for c in ("gcc", "clang") if tool(c))
+
+
+@settings(max_examples=4, deadline=None, derandomize=True, suppress_health_check=SLOW_OK,
+          phases=NO_SHRINK)
+@given(batch=st.lists(systems(max_rules=5), min_size=BATCH, max_size=BATCH))
+def test_random_systems_strict_and_equal(batch: list[ir.System], tmp_path_factory) -> None:
+    _check_batch(batch, tmp_path_factory.mktemp("fuzz"), _compilers())
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None, suppress_health_check=SLOW_OK, phases=NO_SHRINK)
+@given(batch=st.lists(systems(max_inputs=4, max_outputs=3, max_rules=8), min_size=BATCH,
+                max_size=BATCH))
+def test_many_random_systems_strict_and_equal(batch: list[ir.System], tmp_path_factory) -> None:
+    _check_batch(batch, tmp_path_factory.mktemp("fuzz"), _compilers())
