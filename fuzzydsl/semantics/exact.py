@@ -406,8 +406,9 @@ def mean_of_maximum(c: Cells) -> Array:
         tot = length.sum(axis=1)
         mid = 0.5 * (np.nan_to_num(start) + np.nan_to_num(end))
         weighted = (length * mid).sum(axis=1) / tot
-        hits = ~np.isnan(start)
-        points = np.where(hits, mid, 0.0).sum(axis=1) / hits.sum(axis=1)
+        # isolated maxima: each point once (one at a cell boundary ends two cells)
+        points = np.array([np.mean(np.unique(m[~np.isnan(m)])) if np.any(~np.isnan(m))
+                           else np.nan for m in np.where(np.isnan(start), np.nan, mid)])
         v = np.where(tot > 0.0, weighted, points)
     return np.where(top > 0.0, v, np.nan)
 

@@ -3,6 +3,7 @@
  * Do not edit: regenerate from the rule file (fuzzydsl compile --target c).
  *
  * C99, no allocation, no I/O, reentrant: the only libraries used are <math.h>, <stddef.h>.
+ * libm functions called: none (and the isnan/isinf/isfinite macros).
  * Include it anywhere; the functions are `static inline` unless CR3_FLC_API is defined
  * (define it empty in one .c file to get external definitions instead).
  *
@@ -18,6 +19,13 @@
 
 #ifndef NAN
 #error "fuzzydsl needs NAN and INFINITY from <math.h> (IEEE 754 floating point)"
+#endif
+
+/* -ffast-math implies -ffinite-math-only: isnan() folds to 0 and NaN/inf inputs (and "no rule
+   fired", which is NaN) would give wrong numbers silently. -ffast-math -fno-finite-math-only
+   is fine, as are -Os/-O3 and -fsingle-precision-constant. */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#error "fuzzydsl: built with -ffinite-math-only (-ffast-math): NaN/inf handling is part of this header's semantics; add -fno-finite-math-only"
 #endif
 
 #define CR3_FLC_FORMAT_VERSION 1

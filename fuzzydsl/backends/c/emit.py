@@ -15,6 +15,7 @@ consequent hedges, triggered degrees mapped NaN -> 0, -inf -> 0, +inf -> 1), out
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -471,6 +472,18 @@ def _c_comment(text: str) -> str:
                    for c in text)
 
 
+#: helpers that call each libm function (the generated body calls them through these)
+_LIBM_HELPERS: dict[str, tuple[str, ...]] = {
+    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "spike"),
+    "sqrt": ("semi_ellipse", "arc", "qroots"),
+    "cos": ("cosine",),
+    "pow": ("bell",),
+    "fabs": ("bell", "sigmoid_difference", "spike", "arc"),
+    "fmod": ("mod",),
+    "nearbyint": ("round",),
+}
+
+
 def _drop_unused(body: list[str], members: list[str], real: str
                  ) -> tuple[list[str], list[str]]:
     """Leave out ``const`` locals nothing reads (a grid point whose terms are all tabulated,
@@ -535,6 +548,9 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
     used = {h for h in em.x.used if names.helper(h) in text}
     for h in list(used):
         used.update(deps.get(h, ()))
+    libm = sorted({r.fn(f) for f in ("exp", "sqrt", "cos", "pow", "fabs", "fmod", "nearbyint")
+                   if re.search(r"\b" + r.fn(f) + r"\(", text)
+                   or any(h in used for h in _LIBM_HELPERS.get(f, ()))})
     in_parts = unique_macro_parts(system.input_names)
     out_parts = unique_macro_parts(system.output_names)
     helper_names = {h: names.helper(h) for h in em.x.used}
@@ -558,6 +574,7 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "prologue": prologue,
         "body": body,
         "used": sorted(used),
+        "libm": libm,
         "tables": [{"name": n, "literals": v} for n, v in em.x.tables if n in text],
         "H": helper_names,
         "nan": nan,
