@@ -18,6 +18,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -110,6 +111,10 @@ def pyfuzzylite_engine(system: ir.System, resolution: int | None):
 
     if resolution is not None:  # fuzzylite integrates on the midpoint grid only
         system = with_integration(system, resolution, "midpoint")
+        system = replace(system, outputs=tuple(
+            replace(o, defuzzifier=replace(o.defuzzifier, grid=None))
+            if o.defuzzifier is not None and o.defuzzifier.grid == "exact" else o
+            for o in system.outputs))
     engine = fl.FllImporter().from_string(fll.dumps(system))
     for block in engine.rule_blocks:  # fuzzydsl's default activation is fuzzylite's General
         if block.activation is None:
@@ -123,6 +128,13 @@ def engines() -> list[tuple[str, ir.System, int | None]]:
         ("tipper.fz (MATLAB, 101 linspace)", fuzzydsl.load(str(REPO / "rules/examples/tipper.fz")),
          101),
     ]
+    from fuzzydsl.interop import with_integration
+
+    flc = fuzzydsl.load(str(REPO / "rules/cr3/flc.fz"))
+    # the paper's controller as written (201-point centroids) and its exact variant; the
+    # pyfuzzylite column runs both at 201 points (fuzzylite has no exact integral)
+    out.append(("cr3 flc.fz (201 points)", flc, None))
+    out.append(("cr3 flc.fz exact", with_integration(flc, "exact"), 201))
     for rel in ("mamdani/matlab/tipper.fll", "mamdani/matlab/mam22.fll",
                 "mamdani/obstacle_avoidance.fll", "mamdani/all_terms.fll",
                 "takagi_sugeno/matlab/tippersg.fll", "takagi_sugeno/matlab/sugeno1.fll",
@@ -134,11 +146,14 @@ def engines() -> list[tuple[str, ir.System, int | None]]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--rows", type=int, default=10000)
+    parser.add_argument("--only", default="", help="engines whose name contains this")
     args = parser.parse_args(argv)
     n = args.rows
     print(f"{'engine':36s} {'C wall':>8s} {'C cpu':>8s} {'C float':>8s} {'ctypes':>8s} "
           f"{'NumPy':>9s} {'pyfuzzylite':>11s}   (ns per evaluation, median)")
     for name, system, res in engines():
+        if args.only not in name:
+            continue
         rng = np.random.default_rng(0)
         X = np.column_stack([rng.uniform(v.minimum, v.maximum, n) for v in system.inputs])
         wall, cpu, _ = c_native(system)

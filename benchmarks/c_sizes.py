@@ -80,6 +80,16 @@ def main() -> int:
             m = measure(text, Path(tmp))
             print(f"{str(path.relative_to(REPO)):40s} {m['text']:7d} {m['data']:6d} "
                   f"{m['bss']:5d} {m['linked']:7d}")
+        # the paper's controller with exact centroids (derived from rules/cr3/flc.fz)
+        import fuzzydsl
+        from fuzzydsl.backends.c import render_header
+        from fuzzydsl.interop import with_integration
+
+        flc = with_integration(fuzzydsl.load(str(REPO / "rules/cr3/flc.fz")), "exact")
+        for real in ("float", "double"):
+            m = measure(render_header(flc, real=real, prefix="cr3_flc"), Path(tmp))
+            print(f"{'cr3/flc.fz exact (' + real + ')':40s} {m['text']:7d} {m['data']:6d} "
+                  f"{m['bss']:5d} {m['linked']:7d}")
     return 0
 
 

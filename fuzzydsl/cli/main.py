@@ -20,6 +20,7 @@ COMMANDS: tuple[str, ...] = (
     "fuzzydsl.cli.eval",
     "fuzzydsl.cli.convert",
     "fuzzydsl.cli.compile",
+    "fuzzydsl.cli.target",
     "fuzzydsl.cli.lint",
     "fuzzydsl.cli.test",
     "fuzzydsl.cli.experiment",

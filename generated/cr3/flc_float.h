@@ -179,82 +179,58 @@ CR3_FLC_API void cr3_flc_eval(const cr3_flc_real *in, cr3_flc_real *out)
     const cr3_flc_real t1 = cr3_flc_fz_min(m0_0, m9_1);
     const cr3_flc_real t2 = cr3_flc_fz_min(t1, m5_2);
     const cr3_flc_real e3 = isnan(t2) ? 0.0f : (isinf(t2) ? (t2 > 0.0f ? 1.0f : 0.0f) : t2);
-    const cr3_flc_real e4 = isnan(t2) ? 0.0f : (isinf(t2) ? (t2 > 0.0f ? 1.0f : 0.0f) : t2);
     /* if (e_x is N and dl5 is N) and x_a is N then ddl1 is P and ddl5 is P */
-    const cr3_flc_real t5 = cr3_flc_fz_min(m0_0, m9_1);
-    const cr3_flc_real t6 = cr3_flc_fz_min(t5, m5_3);
+    const cr3_flc_real t6 = cr3_flc_fz_min(t1, m5_3);
     const cr3_flc_real e7 = isnan(t6) ? 0.0f : (isinf(t6) ? (t6 > 0.0f ? 1.0f : 0.0f) : t6);
-    const cr3_flc_real e8 = isnan(t6) ? 0.0f : (isinf(t6) ? (t6 > 0.0f ? 1.0f : 0.0f) : t6);
     /* if (e_x is P and dl5 is N) and x_a is P then ddl1 is N and ddl5 is P */
     const cr3_flc_real t9 = cr3_flc_fz_min(m0_4, m9_1);
     const cr3_flc_real t10 = cr3_flc_fz_min(t9, m5_2);
     const cr3_flc_real e11 = isnan(t10) ? 0.0f : (isinf(t10) ? (t10 > 0.0f ? 1.0f : 0.0f) : t10);
-    const cr3_flc_real e12 = isnan(t10) ? 0.0f : (isinf(t10) ? (t10 > 0.0f ? 1.0f : 0.0f) : t10);
     /* if (e_x is P and dl5 is N) and x_a is N then ddl1 is N and ddl5 is N */
-    const cr3_flc_real t13 = cr3_flc_fz_min(m0_4, m9_1);
-    const cr3_flc_real t14 = cr3_flc_fz_min(t13, m5_3);
+    const cr3_flc_real t14 = cr3_flc_fz_min(t9, m5_3);
     const cr3_flc_real e15 = isnan(t14) ? 0.0f : (isinf(t14) ? (t14 > 0.0f ? 1.0f : 0.0f) : t14);
-    const cr3_flc_real e16 = isnan(t14) ? 0.0f : (isinf(t14) ? (t14 > 0.0f ? 1.0f : 0.0f) : t14);
     /* if (e_x is N and dl5 is P) and x_a is P then ddl1 is P and ddl5 is P */
     const cr3_flc_real t17 = cr3_flc_fz_min(m0_0, m9_5);
     const cr3_flc_real t18 = cr3_flc_fz_min(t17, m5_2);
     const cr3_flc_real e19 = isnan(t18) ? 0.0f : (isinf(t18) ? (t18 > 0.0f ? 1.0f : 0.0f) : t18);
-    const cr3_flc_real e20 = isnan(t18) ? 0.0f : (isinf(t18) ? (t18 > 0.0f ? 1.0f : 0.0f) : t18);
     /* if (e_x is N and dl5 is P) and x_a is N then ddl1 is P and ddl5 is N */
-    const cr3_flc_real t21 = cr3_flc_fz_min(m0_0, m9_5);
-    const cr3_flc_real t22 = cr3_flc_fz_min(t21, m5_3);
+    const cr3_flc_real t22 = cr3_flc_fz_min(t17, m5_3);
     const cr3_flc_real e23 = isnan(t22) ? 0.0f : (isinf(t22) ? (t22 > 0.0f ? 1.0f : 0.0f) : t22);
-    const cr3_flc_real e24 = isnan(t22) ? 0.0f : (isinf(t22) ? (t22 > 0.0f ? 1.0f : 0.0f) : t22);
     /* if (e_x is P and dl5 is P) and x_a is P then ddl1 is N and ddl5 is N */
     const cr3_flc_real t25 = cr3_flc_fz_min(m0_4, m9_5);
     const cr3_flc_real t26 = cr3_flc_fz_min(t25, m5_2);
     const cr3_flc_real e27 = isnan(t26) ? 0.0f : (isinf(t26) ? (t26 > 0.0f ? 1.0f : 0.0f) : t26);
-    const cr3_flc_real e28 = isnan(t26) ? 0.0f : (isinf(t26) ? (t26 > 0.0f ? 1.0f : 0.0f) : t26);
     /* if (e_x is P and dl5 is P) and x_a is N then ddl1 is N and ddl5 is P */
-    const cr3_flc_real t29 = cr3_flc_fz_min(m0_4, m9_5);
-    const cr3_flc_real t30 = cr3_flc_fz_min(t29, m5_3);
+    const cr3_flc_real t30 = cr3_flc_fz_min(t25, m5_3);
     const cr3_flc_real e31 = isnan(t30) ? 0.0f : (isinf(t30) ? (t30 > 0.0f ? 1.0f : 0.0f) : t30);
-    const cr3_flc_real e32 = isnan(t30) ? 0.0f : (isinf(t30) ? (t30 > 0.0f ? 1.0f : 0.0f) : t30);
     /* if (e_y is N and dl6 is N) and y_a is P then ddl2 is P and ddl6 is N */
     const cr3_flc_real t33 = cr3_flc_fz_min(m1_6, m10_7);
     const cr3_flc_real t34 = cr3_flc_fz_min(t33, m6_8);
     const cr3_flc_real e35 = isnan(t34) ? 0.0f : (isinf(t34) ? (t34 > 0.0f ? 1.0f : 0.0f) : t34);
-    const cr3_flc_real e36 = isnan(t34) ? 0.0f : (isinf(t34) ? (t34 > 0.0f ? 1.0f : 0.0f) : t34);
     /* if (e_y is N and dl6 is N) and y_a is N then ddl2 is P and ddl6 is P */
-    const cr3_flc_real t37 = cr3_flc_fz_min(m1_6, m10_7);
-    const cr3_flc_real t38 = cr3_flc_fz_min(t37, m6_9);
+    const cr3_flc_real t38 = cr3_flc_fz_min(t33, m6_9);
     const cr3_flc_real e39 = isnan(t38) ? 0.0f : (isinf(t38) ? (t38 > 0.0f ? 1.0f : 0.0f) : t38);
-    const cr3_flc_real e40 = isnan(t38) ? 0.0f : (isinf(t38) ? (t38 > 0.0f ? 1.0f : 0.0f) : t38);
     /* if (e_y is P and dl6 is N) and y_a is P then ddl2 is N and ddl6 is P */
     const cr3_flc_real t41 = cr3_flc_fz_min(m1_10, m10_7);
     const cr3_flc_real t42 = cr3_flc_fz_min(t41, m6_8);
     const cr3_flc_real e43 = isnan(t42) ? 0.0f : (isinf(t42) ? (t42 > 0.0f ? 1.0f : 0.0f) : t42);
-    const cr3_flc_real e44 = isnan(t42) ? 0.0f : (isinf(t42) ? (t42 > 0.0f ? 1.0f : 0.0f) : t42);
     /* if (e_y is P and dl6 is N) and y_a is N then ddl2 is N and ddl6 is N */
-    const cr3_flc_real t45 = cr3_flc_fz_min(m1_10, m10_7);
-    const cr3_flc_real t46 = cr3_flc_fz_min(t45, m6_9);
+    const cr3_flc_real t46 = cr3_flc_fz_min(t41, m6_9);
     const cr3_flc_real e47 = isnan(t46) ? 0.0f : (isinf(t46) ? (t46 > 0.0f ? 1.0f : 0.0f) : t46);
-    const cr3_flc_real e48 = isnan(t46) ? 0.0f : (isinf(t46) ? (t46 > 0.0f ? 1.0f : 0.0f) : t46);
     /* if (e_y is N and dl6 is P) and y_a is P then ddl2 is P and ddl6 is P */
     const cr3_flc_real t49 = cr3_flc_fz_min(m1_6, m10_11);
     const cr3_flc_real t50 = cr3_flc_fz_min(t49, m6_8);
     const cr3_flc_real e51 = isnan(t50) ? 0.0f : (isinf(t50) ? (t50 > 0.0f ? 1.0f : 0.0f) : t50);
-    const cr3_flc_real e52 = isnan(t50) ? 0.0f : (isinf(t50) ? (t50 > 0.0f ? 1.0f : 0.0f) : t50);
     /* if (e_y is N and dl6 is P) and y_a is N then ddl2 is P and ddl6 is N */
-    const cr3_flc_real t53 = cr3_flc_fz_min(m1_6, m10_11);
-    const cr3_flc_real t54 = cr3_flc_fz_min(t53, m6_9);
+    const cr3_flc_real t54 = cr3_flc_fz_min(t49, m6_9);
     const cr3_flc_real e55 = isnan(t54) ? 0.0f : (isinf(t54) ? (t54 > 0.0f ? 1.0f : 0.0f) : t54);
-    const cr3_flc_real e56 = isnan(t54) ? 0.0f : (isinf(t54) ? (t54 > 0.0f ? 1.0f : 0.0f) : t54);
     /* if (e_y is P and dl6 is P) and y_a is P then ddl2 is N and ddl6 is N */
     const cr3_flc_real t57 = cr3_flc_fz_min(m1_10, m10_11);
     const cr3_flc_real t58 = cr3_flc_fz_min(t57, m6_8);
     const cr3_flc_real e59 = isnan(t58) ? 0.0f : (isinf(t58) ? (t58 > 0.0f ? 1.0f : 0.0f) : t58);
-    const cr3_flc_real e60 = isnan(t58) ? 0.0f : (isinf(t58) ? (t58 > 0.0f ? 1.0f : 0.0f) : t58);
     /* if (e_y is P and dl6 is P) and y_a is N then ddl2 is N and ddl6 is P */
-    const cr3_flc_real t61 = cr3_flc_fz_min(m1_10, m10_11);
-    const cr3_flc_real t62 = cr3_flc_fz_min(t61, m6_9);
+    const cr3_flc_real t62 = cr3_flc_fz_min(t57, m6_9);
     const cr3_flc_real e63 = isnan(t62) ? 0.0f : (isinf(t62) ? (t62 > 0.0f ? 1.0f : 0.0f) : t62);
-    const cr3_flc_real e64 = isnan(t62) ? 0.0f : (isinf(t62) ? (t62 > 0.0f ? 1.0f : 0.0f) : t62);
     /* rule block position_z: general */
     /* if e_z is P and dl1 is N then ddlz1 is P */
     const cr3_flc_real t65 = cr3_flc_fz_min(m2_12, m7_13);
@@ -386,15 +362,15 @@ CR3_FLC_API void cr3_flc_eval(const cr3_flc_real *in, cr3_flc_real *out)
     /* output 2: ddl5 */
     cr3_flc_real o2;
     cr3_flc_real w123 = (-(cr3_flc_real)INFINITY);
-    if (e4 > w123) { w123 = e4; }
-    if (e16 > w123) { w123 = e16; }
-    if (e24 > w123) { w123 = e24; }
-    if (e28 > w123) { w123 = e28; }
+    if (e3 > w123) { w123 = e3; }
+    if (e15 > w123) { w123 = e15; }
+    if (e23 > w123) { w123 = e23; }
+    if (e27 > w123) { w123 = e27; }
     cr3_flc_real w124 = (-(cr3_flc_real)INFINITY);
-    if (e8 > w124) { w124 = e8; }
-    if (e12 > w124) { w124 = e12; }
-    if (e20 > w124) { w124 = e20; }
-    if (e32 > w124) { w124 = e32; }
+    if (e7 > w124) { w124 = e7; }
+    if (e11 > w124) { w124 = e11; }
+    if (e19 > w124) { w124 = e19; }
+    if (e31 > w124) { w124 = e31; }
     {
         int i125;
         cr3_flc_real num126[8] = {0.0f};
@@ -421,15 +397,15 @@ CR3_FLC_API void cr3_flc_eval(const cr3_flc_real *in, cr3_flc_real *out)
     /* output 3: ddl6 */
     cr3_flc_real o3;
     cr3_flc_real w134 = (-(cr3_flc_real)INFINITY);
-    if (e36 > w134) { w134 = e36; }
-    if (e48 > w134) { w134 = e48; }
-    if (e56 > w134) { w134 = e56; }
-    if (e60 > w134) { w134 = e60; }
+    if (e35 > w134) { w134 = e35; }
+    if (e47 > w134) { w134 = e47; }
+    if (e55 > w134) { w134 = e55; }
+    if (e59 > w134) { w134 = e59; }
     cr3_flc_real w135 = (-(cr3_flc_real)INFINITY);
-    if (e40 > w135) { w135 = e40; }
-    if (e44 > w135) { w135 = e44; }
-    if (e52 > w135) { w135 = e52; }
-    if (e64 > w135) { w135 = e64; }
+    if (e39 > w135) { w135 = e39; }
+    if (e43 > w135) { w135 = e43; }
+    if (e51 > w135) { w135 = e51; }
+    if (e63 > w135) { w135 = e63; }
     {
         int i136;
         cr3_flc_real num137[8] = {0.0f};

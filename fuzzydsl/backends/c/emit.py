@@ -28,6 +28,7 @@ from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics import activation as act
+from fuzzydsl.semantics.exact import GL2
 from fuzzydsl.semantics.hedges import apply_hedges
 from fuzzydsl.semantics.kinds import is_integral
 
@@ -484,6 +485,36 @@ _LIBM_HELPERS: dict[str, tuple[str, ...]] = {
 }
 
 
+def _share_equal(body: list[str], real: str) -> list[str]:
+    """Common subexpressions: a top-level ``const`` local whose initialiser is the text of an
+    earlier top-level one becomes that one (the same rule prefix in several rules, the same
+    degree mapped for several consequents). Top-level definitions dominate all that follows,
+    and the initialisers are pure, so values do not change."""
+    decl = re.compile(r"^    const " + re.escape(real) + r" ([A-Za-z_][A-Za-z_0-9]*) = (.*);$")
+    seen: dict[str, str] = {}
+    alias: dict[str, str] = {}
+    out: list[str] = []
+    tok = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+    assigned = re.compile(r"([A-Za-z_][A-Za-z_0-9]*)(?:\[[^\]]*\])?\s*[-+*/]?=(?!=)")
+    bumped = re.compile(r"(?:\+\+|--)([A-Za-z_][A-Za-z_0-9]*)")
+    for line in body:
+        if alias:
+            line = tok.sub(lambda m: alias.get(m.group(0), m.group(0)), line)
+        m = decl.match(line)
+        if m:
+            name, expr = m.group(1), m.group(2)
+            if expr in seen:
+                alias[name] = seen[expr]
+                continue
+            seen[expr] = name
+        else:  # an assignment invalidates every initialiser that reads what it assigns
+            hit = set(assigned.findall(line)) | set(bumped.findall(line))
+            if hit:
+                seen = {e: n for e, n in seen.items() if not hit & set(tok.findall(e))}
+        out.append(line)
+    return out
+
+
 def _drop_unused(body: list[str], members: list[str], real: str
                  ) -> tuple[list[str], list[str]]:
     """Leave out ``const`` locals nothing reads (a grid point whose terms are all tabulated,
@@ -539,12 +570,14 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         else:
             e = f"in[{i}]"
         inputs_decl.append(f"    const {names.real} x{i} = {e};")
-    body, prologue = _drop_unused(em.lines, inputs_decl + em.membership_lines, names.real)
+    body, prologue = _drop_unused(_share_equal(em.lines, names.real),
+                                  inputs_decl + em.membership_lines, names.real)
     # helpers and tables only the dropped lines called are left out too
     text = "\n".join(body + prologue)
     deps = {"pi_shape": ("s_curve", "z_curve"), "s_shape": ("s_curve",),
             "z_shape": ("z_curve",), "sigmoid_difference": ("logistic",),
-            "sigmoid_product": ("logistic",), "interp": ("lerp",)}
+            "sigmoid_product": ("logistic",), "interp": ("lerp",),
+            "exact_centroid": ("qroots", "sort_reals", "exact_y", "exact_branch")}
     used = {h for h in em.x.used if names.helper(h) in text}
     for h in list(used):
         used.update(deps.get(h, ()))
@@ -575,6 +608,7 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "body": body,
         "used": sorted(used),
         "libm": libm,
+        "gl2": GL2,
         "tables": [{"name": n, "literals": v} for n, v in em.x.tables if n in text],
         "H": helper_names,
         "nan": nan,

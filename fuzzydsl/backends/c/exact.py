@@ -77,91 +77,33 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
             acts.append((index[s.term.name], str(s.implication), d))
     terms = [a[0] for a in acts]
     aimps = [a[1] for a in acts]
-    num, den = em.tmp("num"), em.tmp("den")
-    em.emit(f"{R} {num} = {zero};")
-    em.emit(f"{R} {den} = {zero};")
-    g1, g2 = (L(g) for g in exact.GL2)
-    for piece in form.pieces:
-        live = exact.active(form, piece, terms, aggregation=agg, implications=aimps)
-        if not live:
-            continue
-        h = piece.hi - piece.lo
-        calls: list[tuple[str, str, str]] = []
-        for a in live:
-            c0, c1, c2 = piece.coef[terms[a]]
-            if c1 == 0.0 and c2 == 0.0:
-                continue  # constant: meets its degree nowhere inside
-            d = acts[a][2]
-            if aimps[a] == "minimum":
-                calls.append((f"{L(c0)} - {d}", L(c1), L(c2)))
-            elif aimps[a] == "bounded_difference":
-                calls.append((f"{L(c0)} - ({L(1.0)} - {d})", L(c1), L(c2)))
-        if agg == "maximum":
-            for i, a in enumerate(live):
-                for b in live[i + 1:]:
-                    if terms[a] == terms[b] and aimps[a] == aimps[b]:
-                        continue
-                    ca, cb = piece.coef[terms[a]], piece.coef[terms[b]]
-                    for al_a, be_a in _c_branches(em, aimps[a], acts[a][2]):
-                        for al_b, be_b in _c_branches(em, aimps[b], acts[b][2]):
-                            e = _combine(em, al_a, be_a, ca, al_b, be_b, cb)
-                            if e is not None:
-                                calls.append(e)
-        em.emit(f"{{ /* piece [{piece.lo!r}, {piece.hi!r}] */")
-        em.ind += 1
-        lo = L(piece.lo)
-
-        def y_lines(t: str, y: str, piece: exact.Piece = piece,
-                    live: list[int] = live) -> None:
-            em.emit(f"{R} {y} = {zero};")
-            for a in live:
-                mu = _poly(em, piece.coef[terms[a]], t)
-                val = _implied(em, aimps[a], acts[a][2], mu)
-                if agg == "maximum":
-                    tv = em.tmp("v")
-                    em.emit(f"const {R} {tv} = {val};")
-                    em.emit(f"if ({tv} > {y}) {{ {y} = {tv}; }}")
-                else:
-                    em.emit(f"{y} += {val};")
-
-        if not calls:
-            w = L(h)
-            t1, t2 = em.tmp("t"), em.tmp("t")
-            em.emit(f"const {R} {t1} = {L(exact.GL2[0] * h)};")
-            em.emit(f"const {R} {t2} = {L(exact.GL2[1] * h)};")
-            y1, y2 = em.tmp("y"), em.tmp("y")
-            y_lines(t1, y1)
-            y_lines(t2, y2)
-            em.emit(f"{den} += {w} * ({y1} + {y2});")
-            em.emit(f"{num} += {w} * (({lo} + {t1}) * {y1} + ({lo} + {t2}) * {y2});")
-        else:
-            roots, sort = em.x.h("qroots"), em.x.h("sort_reals")
-            cut, nc, k = em.tmp("cut"), em.tmp("nc"), em.tmp("k")
-            em.emit(f"{R} {cut}[{2 * len(calls)}];")
-            em.emit(f"int {nc} = 0;")
-            em.emit(f"int {k};")
-            for e0, e1, e2 in calls:
-                em.emit(f"{nc} = {roots}({e0}, {e1}, {e2}, {L(h)}, {cut}, {nc});")
-            em.emit(f"{sort}({cut}, {nc});")
-            em.emit(f"for ({k} = 0; {k} <= {nc}; ++{k}) {{")
-            em.ind += 1
-            u0, u1, w = em.tmp("u"), em.tmp("u"), em.tmp("h")
-            em.emit(f"const {R} {u0} = ({k} == 0) ? {zero} : {cut}[{k} - 1];")
-            em.emit(f"const {R} {u1} = ({k} == {nc}) ? {L(h)} : {cut}[{k}];")
-            em.emit(f"const {R} {w} = {u1} - {u0};")
-            t1, t2 = em.tmp("t"), em.tmp("t")
-            em.emit(f"const {R} {t1} = {u0} + {g1} * {w};")
-            em.emit(f"const {R} {t2} = {u0} + {g2} * {w};")
-            y1, y2 = em.tmp("y"), em.tmp("y")
-            y_lines(t1, y1)
-            y_lines(t2, y2)
-            em.emit(f"{den} += {w} * ({y1} + {y2});")
-            em.emit(f"{num} += {w} * (({lo} + {t1}) * {y1} + ({lo} + {t2}) * {y2});")
-            em.ind -= 1
-            em.emit("}")
-        em.ind -= 1
-        em.emit("}")
-    em.emit(f"{v} = ({den} > {zero}) ? {num} / {den} : {L(math.nan)};")
+    pieces = [pc for pc in form.pieces
+              if exact.active(form, pc, terms, aggregation=agg, implications=aimps)]
+    if not pieces:
+        em.emit(f"{v} = {L(math.nan)}; /* no term is non-zero on the range */")
+        return
+    na = len(acts)
+    # the cut points one piece can have: two per quadratic (clips; pairs of branches)
+    per = [2 if imp in ("minimum", "bounded_difference") else 0 for imp in aimps]
+    n_cut = sum(per)
+    if agg == "maximum":
+        nb = [2 if imp == "minimum" else 1 for imp in aimps]
+        n_cut += sum(2 * nb[a] * nb[b] for a in range(na) for b in range(a + 1, na))
+    tab = em.names.helper(f"g{len(em.x.tables)}")
+    lo_t, h_t, c_t, i_t = (f"{tab}_{k}" for k in ("lo", "h", "c", "imp"))
+    em.x.tables.append((lo_t, [L(pc.lo) for pc in pieces]))
+    em.x.tables.append((h_t, [L(pc.hi - pc.lo) for pc in pieces]))
+    em.x.tables.append((c_t, [L(c) for pc in pieces for t in terms for c in pc.coef[t]]))
+    code = {"minimum": 0.0, "algebraic_product": 1.0, "bounded_difference": 2.0}
+    em.x.tables.append((i_t, [L(code[i]) for i in aimps]))
+    for helper in ("qroots", "sort_reals", "exact_y", "exact_branch"):
+        em.x.h(helper)
+    fn = em.x.h("exact_centroid")
+    dv, cut = em.tmp("dv"), em.tmp("cut")
+    em.emit(f"{R} {cut}[{max(n_cut, 1)}];")
+    em.emit(f"const {R} {dv}[{na}] = {{{', '.join(a[2] for a in acts)}}};")
+    em.emit(f"{v} = {fn}({len(pieces)}, {lo_t}, {h_t}, {c_t}, {na}, {i_t}, "
+            f"{0 if agg == 'maximum' else 1}, {dv}, {cut});")
 
 
 def _c_branches(em: _Emitter, imp: str, d: str) -> list[tuple[str | None, str | None]]:

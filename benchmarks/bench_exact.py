@@ -1,0 +1,63 @@
+"""The paper's controller with exact defuzzification next to the sampled one (201 points).
+
+Derived, not copied: ``rules/cr3/flc.fz`` with ``resolution="exact"`` on every output
+(``fuzzydsl.interop.with_integration``). Prints, for both variants: the largest difference of
+the ten outputs on random inputs (fraction of the range), the closed-loop RMSE of the circle
+and dual-loop paths on the simulated robot (same seed), and their ratio.
+
+Run: ``python benchmarks/bench_exact.py [--paths circle,dual-loop]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+import fuzzydsl
+from fuzzydsl.control.flc import DEFAULT_RULES, FuzzyController
+from fuzzydsl.experiments.path_following import metrics, run_path_following
+from fuzzydsl.experiments.paths import get_path
+from fuzzydsl.interop import with_integration
+from fuzzydsl.robot.config import load_robot
+
+REPO_ROBOT = DEFAULT_RULES.parents[2] / "robots" / "cr3.yaml"
+
+
+def variants() -> dict[str, fuzzydsl.System]:
+    sampled = fuzzydsl.load(str(DEFAULT_RULES))
+    return {"sampled (201)": sampled, "exact": with_integration(sampled, "exact")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--paths", default="circle,dual-loop")
+    parser.add_argument("--backend", default="c", choices=("c", "numpy"))
+    args = parser.parse_args(argv)
+    systems = variants()
+    base = systems["sampled (201)"]
+    rng = np.random.default_rng(0)
+    lo = np.array([v.minimum for v in base.inputs])
+    hi = np.array([v.maximum for v in base.inputs])
+    X = lo * 0.2 + (hi - lo) * 0.2 * rng.uniform(0, 1, (2000, len(lo)))
+    outs = {k: np.asarray(fuzzydsl.compile(s).evaluate(X)) for k, s in systems.items()}
+    width = np.array([o.maximum - o.minimum for o in base.outputs])
+    diff = np.max(np.abs(outs["exact"] - outs["sampled (201)"]) / width)
+    print(f"outputs: exact vs sampled differ by at most {diff:.3g} of the range")
+    robot = load_robot(str(REPO_ROBOT))
+    for spec in args.paths.split(","):
+        path = get_path(spec)
+        rmse = {}
+        for name, system in systems.items():
+            ctrl = FuzzyController(robot, evaluator=fuzzydsl.compile(system, target=args.backend))
+            res = run_path_following(robot, path, seed=0, ctrl=ctrl)
+            rmse[name] = metrics(res)["rmse_mm"]
+            print(f"{spec:10s} {name:14s} RMSE {rmse[name]:.4f} mm")
+        a, b = rmse["exact"], rmse["sampled (201)"]
+        print(f"{spec:10s} exact / sampled = {a / b:.4f} ({100 * (a / b - 1):+.2f} %)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
