@@ -23,6 +23,8 @@ HELPERS: tuple[str, ...] = (
     "cosine", "gaussian", "gaussian_product", "s_shape", "z_shape", "pi_shape", "s_curve",
     "z_curve", "logistic", "sigmoid", "sigmoid_difference", "sigmoid_product", "spike", "arc",
     "binary", "concave", "ramp", "lerp", "interp", "mod", "round", "eq",
+    # exact integration (fuzzydsl.backends.c.exact)
+    "qroots", "sort_reals", "exact_off", "exact_y", "exact_branch", "exact_centroid",
 )
 
 

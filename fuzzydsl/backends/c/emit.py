@@ -577,7 +577,8 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
     deps = {"pi_shape": ("s_curve", "z_curve"), "s_shape": ("s_curve",),
             "z_shape": ("z_curve",), "sigmoid_difference": ("logistic",),
             "sigmoid_product": ("logistic",), "interp": ("lerp",),
-            "exact_centroid": ("qroots", "sort_reals", "exact_y", "exact_branch")}
+            "exact_centroid": ("qroots", "sort_reals", "exact_y", "exact_branch",
+                               "exact_off")}
     used = {h for h in em.x.used if names.helper(h) in text}
     for h in list(used):
         used.update(deps.get(h, ()))

@@ -89,14 +89,12 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
     if agg == "maximum":
         nb = [2 if imp == "minimum" else 1 for imp in aimps]
         n_cut += sum(2 * nb[a] * nb[b] for a in range(na) for b in range(a + 1, na))
-    tab = em.names.helper(f"g{len(em.x.tables)}")
-    lo_t, h_t, c_t, i_t = (f"{tab}_{k}" for k in ("lo", "h", "c", "imp"))
-    em.x.tables.append((lo_t, [L(pc.lo) for pc in pieces]))
-    em.x.tables.append((h_t, [L(pc.hi - pc.lo) for pc in pieces]))
-    em.x.tables.append((c_t, [L(c) for pc in pieces for t in terms for c in pc.coef[t]]))
     code = {"minimum": 0.0, "algebraic_product": 1.0, "bounded_difference": 2.0}
-    em.x.tables.append((i_t, [L(code[i]) for i in aimps]))
-    for helper in ("qroots", "sort_reals", "exact_y", "exact_branch"):
+    lo_t = _table(em, "lo", [L(pc.lo) for pc in pieces])
+    h_t = _table(em, "h", [L(pc.hi - pc.lo) for pc in pieces])
+    c_t = _table(em, "c", [L(c) for pc in pieces for t in terms for c in pc.coef[t]])
+    i_t = _table(em, "imp", [L(code[i]) for i in aimps])
+    for helper in ("qroots", "sort_reals", "exact_y", "exact_branch", "exact_off"):
         em.x.h(helper)
     fn = em.x.h("exact_centroid")
     dv, cut = em.tmp("dv"), em.tmp("cut")
@@ -104,6 +102,17 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
     em.emit(f"const {R} {dv}[{na}] = {{{', '.join(a[2] for a in acts)}}};")
     em.emit(f"{v} = {fn}({len(pieces)}, {lo_t}, {h_t}, {c_t}, {na}, {i_t}, "
             f"{0 if agg == 'maximum' else 1}, {dv}, {cut});")
+
+
+def _table(em: _Emitter, stem: str, literals: list[str]) -> str:
+    """A ``static const`` table of these literals: an existing one when equal (outputs with
+    the same terms share their pieces)."""
+    for name, lits in em.x.tables:
+        if lits == literals:
+            return name
+    name = em.names.helper(f"g{len(em.x.tables)}_{stem}")
+    em.x.tables.append((name, literals))
+    return name
 
 
 def _c_branches(em: _Emitter, imp: str, d: str) -> list[tuple[str | None, str | None]]:

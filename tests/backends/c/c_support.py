@@ -12,6 +12,7 @@ import numpy as np
 
 import fuzzydsl
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.ir.serialize import from_data, to_data
 
 REPO = Path(__file__).resolve().parents[3]
 SHARED = REPO / ".." / "shared" / "conformance" / "fuzzylite"
@@ -177,3 +178,19 @@ def driver_source(entries: list[tuple[str, ir.System, bool]], rows: int, real: s
         ]
     out += ['    printf("%g\\n", check);', "    return 0;", "}"]
     return "\n".join(out) + "\n"
+
+
+def binary32(system: ir.System) -> ir.System:
+    """The system with every number rounded to binary32, as the float header holds it: the
+    NumPy evaluation of this is "NumPy float" (parameter rounding is not an error of C)."""
+    def rnd(v: object) -> object:
+        if isinstance(v, float):
+            with np.errstate(over="ignore"):
+                return float(np.float32(v))
+        if isinstance(v, dict):
+            return {k: rnd(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [rnd(x) for x in v]
+        return v
+
+    return from_data(rnd(to_data(system)))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from c_support import STRICT, compile_headers, scaled_error, tool
+from c_support import STRICT, binary32, compile_headers, scaled_error, tool
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -17,7 +17,6 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.ir.serialize import from_data, to_data
 from fuzzydsl.testing import systems
 
 pytestmark = pytest.mark.skipif(tool("gcc") is None, reason="no C compiler (install gcc)")
@@ -51,22 +50,6 @@ def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
             X[r, r % k] = SPECIALS[(r // k) % len(SPECIALS)]
         X = np.vstack([X, np.repeat(np.asarray(SPECIALS)[:, None], k, axis=1)])
     return X
-
-
-def binary32(system: ir.System) -> ir.System:
-    """The system with every number rounded to binary32, as the float header holds it: the
-    NumPy evaluation of this is "NumPy float" (parameter rounding is not an error of C)."""
-    def rnd(v: object) -> object:
-        if isinstance(v, float):
-            with np.errstate(over="ignore"):
-                return float(np.float32(v))
-        if isinstance(v, dict):
-            return {k: rnd(x) for k, x in v.items()}
-        if isinstance(v, list):
-            return [rnd(x) for x in v]
-        return v
-
-    return from_data(rnd(to_data(system)))
 
 
 def _flags(real: str) -> tuple[str, ...]:
