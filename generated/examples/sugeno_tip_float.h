@@ -3,7 +3,7 @@
  * Do not edit: regenerate from the rule file (fuzzydsl compile --target c).
  *
  * C99, no allocation, no I/O, reentrant: the only libraries used are <math.h>, <stddef.h>.
- * libm functions called: expf (and the isnan/isinf/isfinite macros).
+ * libm functions called: expf, fabsf, frexpf, ldexpf (and the isnan/isinf/isfinite macros).
  * Include it anywhere; the functions are `static inline` unless SUGENO_TIP_API is defined
  * (define it empty in one .c file to get external definitions instead).
  *
@@ -119,9 +119,19 @@ SUGENO_TIP_API void sugeno_tip_eval(const sugeno_tip_real *in, sugeno_tip_real *
     sugeno_tip_real o0;
     sugeno_tip_real num14 = 0.0f;
     sugeno_tip_real den15 = 0.0f;
-    num14 += g3 * (5.0f); den15 += g3;
-    num14 += g13 * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += g13;
-    num14 += g8 * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += g8;
+    sugeno_tip_real wm16 = 0.0f;
+    if (fabsf(g3) > wm16) { wm16 = fabsf(g3); }
+    if (fabsf(g13) > wm16) { wm16 = fabsf(g13); }
+    if (fabsf(g8) > wm16) { wm16 = fabsf(g8); }
+    int ex18 = 0;
+    sugeno_tip_real sc17 = 1.0f;
+    if (wm16 > 0.0f && wm16 < 8.6736174e-19f && !isinf(wm16)) {
+        (void)frexpf(wm16, &ex18);
+        sc17 = ldexpf(1.0f, -ex18);
+    }
+    num14 += (sc17 * g3) * (5.0f); den15 += (sc17 * g3);
+    num14 += (sc17 * g13) * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += (sc17 * g13);
+    num14 += (sc17 * g8) * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += (sc17 * g8);
     o0 = num14 / den15;
     if (isnan(o0)) { o0 = 0.0f; }
     out[0] = o0;

@@ -582,7 +582,8 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
     used = {h for h in em.x.used if names.helper(h) in text}
     for h in list(used):
         used.update(deps.get(h, ()))
-    libm = sorted({r.fn(f) for f in ("exp", "sqrt", "cos", "pow", "fabs", "fmod", "nearbyint")
+    libm = sorted({r.fn(f) for f in ("exp", "sqrt", "cos", "pow", "fabs", "fmod", "nearbyint",
+                                     "frexp", "ldexp")
                    if re.search(r"\b" + r.fn(f) + r"\(", text)
                    or any(h in used for h in _LIBM_HELPERS.get(f, ()))})
     in_parts = unique_macro_parts(system.input_names)

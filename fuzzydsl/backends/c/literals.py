@@ -22,7 +22,7 @@ REALS: tuple[str, ...] = ("double", "float")
 MATH_FUNCTIONS: tuple[str, ...] = (
     "fabs", "acos", "asin", "atan", "ceil", "cos", "cosh", "exp", "floor", "log", "log10",
     "round", "sin", "sinh", "sqrt", "tan", "tanh", "log1p", "expm1", "acosh", "asinh", "atanh",
-    "atan2", "fmod", "pow", "hypot", "nearbyint",
+    "atan2", "fmod", "pow", "hypot", "nearbyint", "frexp", "ldexp",
 )
 
 

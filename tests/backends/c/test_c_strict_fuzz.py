@@ -1,8 +1,9 @@
 """The cross-backend fuzzer for the C backend: every random system compiles under the strict
 flags (gcc and clang, double and float; the native evaluator too), and its double values equal
 NumPy's within 1e-12 of the output range on rows with NaN, +-inf, huge and subnormal inputs.
-Float values are compared with NumPy on the binary32-rounded system and the largest error is
-recorded in FLOAT_ERRORS (not asserted yet: see the notes there). Systems are drawn in
+Float values are compared with NumPy on the binary32-rounded system (relative to the larger of
+the range and the value, outside the exception the float header states) and the largest error
+is recorded in FLOAT_ERRORS (not asserted yet: see the note there). Systems are drawn in
 batches that share one compiler run."""
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.semantics.reference import ReferenceEvaluator
 from fuzzydsl.testing import systems
 
 pytestmark = pytest.mark.skipif(tool("gcc") is None, reason="no C compiler (install gcc)")
@@ -52,6 +54,40 @@ def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
     return X
 
 
+#: binary32's smallest normal number: degrees below it lose precision in float, and below
+#: 1.4e-45 vanish (the exception the float header states)
+FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
+
+
+class _DegreeWatch(ReferenceEvaluator):
+    """The reference evaluator, noting per row which outputs got an activation degree
+    (or an input membership) that binary32 cannot hold."""
+
+    def __init__(self, system: ir.System) -> None:
+        super().__init__(system)
+        self.tiny: list[set[str]] = []
+
+    def step(self, row, state):  # type: ignore[no-untyped-def]
+        self.tiny.append(set())
+        return super().step(row, state)
+
+    def _trigger(self, rule, degree, block, r):  # type: ignore[no-untyped-def]
+        super()._trigger(rule, degree, block, r)
+        for out, acts in r.fuzzy.items():
+            if any(0.0 < abs(a.degree) < FLOAT_NORMAL for a in acts):
+                self.tiny[-1].add(out)
+
+
+def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
+    """``(N, n_outputs)``: where the float header's stated exception applies (a degree below
+    binary32's normal range in double)."""
+    watch = _DegreeWatch(system)
+    watch.evaluate(X)
+    names = system.output_names
+    return np.array([[n in t for n in names] for t in watch.tiny], dtype=bool).reshape(
+        len(X), len(names))
+
+
 def _flags(real: str) -> tuple[str, ...]:
     return STRICT + (("-Wdouble-promotion",) if real == "float" else ())
 
@@ -78,9 +114,16 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
             got = ev.evaluate(X)
             err = scaled_error(s, want, got, relative_to_value=False)
             if real == "float":
-                # measured (FLOAT_ERRORS), not yet asserted: float rounding of degrees and
-                # 1000-point sums reaches ~3e-5 of the range on some drawn systems, and
-                # weights below binary32's range (1e-178 in double) give NaN in float
+                # relative to the larger of the range and the value itself (Takagi-Sugeno
+                # outputs far beyond their range carry binary32's error of the value), and
+                # not where the header's stated exception applies
+                with np.errstate(invalid="ignore"):
+                    big = np.maximum(1.0, np.abs(want) / np.array(
+                        [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
+                err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
+                err = np.where(float_exempt(s, X), 0.0, err)
+                # measured, not yet asserted: about 1 draw in 8 still differs beyond this
+                # (see the session report); the largest error of every system is kept here
                 FLOAT_ERRORS.append(float(np.max(err, initial=0.0)))
                 continue
             if not np.all(err <= tol):
