@@ -123,15 +123,13 @@ SUGENO_TIP_API void sugeno_tip_eval(const sugeno_tip_real *in, sugeno_tip_real *
     if (fabsf(g3) > wm16) { wm16 = fabsf(g3); }
     if (fabsf(g13) > wm16) { wm16 = fabsf(g13); }
     if (fabsf(g8) > wm16) { wm16 = fabsf(g8); }
-    int ex18 = 0;
-    sugeno_tip_real sc17 = 1.0f;
-    if (wm16 > 0.0f && wm16 < 8.6736174e-19f && !isinf(wm16)) {
-        (void)frexpf(wm16, &ex18);
-        sc17 = ldexpf(1.0f, -ex18);
+    int ex17 = 0;
+    if (wm16 > 0.0f && wm16 < 8.6736174e-19f) {
+        (void)frexpf(wm16, &ex17);
     }
-    num14 += (sc17 * g3) * (5.0f); den15 += (sc17 * g3);
-    num14 += (sc17 * g13) * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += (sc17 * g13);
-    num14 += (sc17 * g8) * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += (sc17 * g8);
+    num14 += ldexpf(g3, -ex17) * (5.0f); den15 += ldexpf(g3, -ex17);
+    num14 += ldexpf(g13, -ex17) * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += ldexpf(g13, -ex17);
+    num14 += ldexpf(g8, -ex17) * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += ldexpf(g8, -ex17);
     o0 = num14 / den15;
     if (isnan(o0)) { o0 = 0.0f; }
     out[0] = o0;

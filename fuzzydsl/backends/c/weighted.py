@@ -47,18 +47,16 @@ def emit_weighted(em: _Emitter, o: _Out, v: str) -> None:
     # cannot hold at all are the header's stated exception); double keeps NumPy's rounding
     scale = None
     if em.real.is_float and len(groups) > 0:
-        big, scale = em.tmp("wm"), em.tmp("sc")
+        big = em.tmp("wm")
         em.emit(f"{R} {big} = {zero};")
         for g in groups:
             upd = (f"if ({em.real.fn('fabs')}({g.value}) > {big}) {{ "
                    f"{big} = {em.real.fn('fabs')}({g.value}); }}")
             em.emit(upd if g.flag is None else f"if ({g.flag}) {{ {upd} }}")
-        e = em.tmp("ex")
-        em.emit(f"int {e} = 0;")
-        em.emit(f"{R} {scale} = {em.L(1.0)};")
-        em.emit(f"if ({big} > {zero} && {big} < {em.L(2.0 ** -60)} && !isinf({big})) {{")
-        em.emit(f"    (void){em.real.fn('frexp')}({big}, &{e});")
-        em.emit(f"    {scale} = {em.real.fn('ldexp')}({em.L(1.0)}, -{e});")
+        scale = em.tmp("ex")
+        em.emit(f"int {scale} = 0;")
+        em.emit(f"if ({big} > {zero} && {big} < {em.L(2.0 ** -60)}) {{")
+        em.emit(f"    (void){em.real.fn('frexp')}({big}, &{scale});")
         em.emit("}")
     for g in groups:
         assert g.value is not None
@@ -70,7 +68,7 @@ def emit_weighted(em: _Emitter, o: _Out, v: str) -> None:
             z = em.x.inverse(g.term, g.value)
         else:
             z = em.term_value(g.term, g.value)
-        w = g.value if scale is None else f"({scale} * {g.value})"
+        w = g.value if scale is None else f"{em.real.fn('ldexp')}({g.value}, -{scale})"
         upd = f"{num} += {w} * ({z}); {den} += {w};"
         em.emit(upd if g.flag is None else f"if ({g.flag}) {{ {upd} }}")
     if o.triggered_static:
@@ -78,7 +76,7 @@ def emit_weighted(em: _Emitter, o: _Out, v: str) -> None:
     else:
         flags = sorted({g.flag for g in groups if g.flag is not None})
         present = " || ".join(flags) if flags else "0"
-    raw_den = den if scale is None else f"({den} / {scale})"
+    raw_den = den if scale is None else f"{em.real.fn('ldexp')}({den}, {scale})"
     value = (f"{num} / {den}" if dfz.kind == "weighted_average"
              else f"({num} / {den}) * {raw_den}")
     if present == "1":

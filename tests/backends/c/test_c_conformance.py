@@ -109,3 +109,37 @@ def _state_after(ev, X):
     for row in X:
         _, state = ev.step(row, state)
     return state
+
+
+def test_float_with_huge_and_subnormal_rows(compiled: tuple[str, dict]) -> None:
+    """float on NaN/±inf/±1e30/±1e8/subnormal rows: NumPy on the binary32-rounded system
+    within FLOAT_TOL of max(range, |value|) per element, NaN where it has NaN, except where
+    the float header's stated exception applies (degrees below binary32's normal range) and
+    the outputs listed in FLOAT_EXCEPTIONS. (Regressions: the tip calculators gave NaN at
+    subnormal inputs, membrn1/invkine/tsukamoto at huge ones.)"""
+    from c_support import binary32
+    from test_c_strict_fuzz import float_exempt, special_inputs
+
+    real, evaluators = compiled
+    if real != "float":
+        pytest.skip("the double build is held to NumPy by test_c_equals_numpy")
+    for path in FILES:
+        system = load(path)
+        X = special_inputs(system, 30, seed=len(str(path))).astype(np.float32).astype(float)
+        want = NumpyEvaluator(binary32(system)).evaluate(X)
+        got = evaluators[path].evaluate(X)
+        width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])
+        with np.errstate(all="ignore"):
+            scale = np.maximum(width, np.where(np.isfinite(want), np.abs(want), 0.0))
+            err = np.abs(got - want) / scale
+        err = np.where(np.isnan(got) & np.isnan(want), 0.0, err)
+        err = np.where(np.isinf(want) & (got == want), 0.0, err)
+        err = np.where(np.isnan(got) != np.isnan(want), np.inf, err)
+        err = np.where(float_exempt(system, X), 0.0, err)
+        for j, out in enumerate(system.outputs):
+            if (path.stem, out.name) in FLOAT_EXCEPTIONS:
+                continue
+            i = int(np.argmax(err[:, j]))
+            assert err[i, j] <= FLOAT_TOL, (
+                f"{file_id(path)} {out.name} at {X[i].tolist()}: C {got[i, j]!r} "
+                f"NumPy float {want[i, j]!r}")
