@@ -1,10 +1,10 @@
 """The cross-backend fuzzer for the C backend: every random system compiles under the strict
-flags (gcc and clang, double and float; the native evaluator too), and its double values equal
-NumPy's within 1e-12 of the output range on rows with NaN, +-inf, huge and subnormal inputs.
-Float values are compared with NumPy on the binary32-rounded system (relative to the larger of
-the range and the value, outside the exception the float header states) and the largest error
-is recorded in FLOAT_ERRORS (not asserted yet: see the note there). Systems are drawn in
-batches that share one compiler run."""
+flags (gcc and clang, double and float; the native evaluator too), and its values equal
+NumPy's on rows with NaN, +-inf, huge and subnormal inputs: double within 1e-12 of the output
+range; float: NaN exactly where NumPy on the binary32-rounded system has NaN, outside the
+exception the float header states (degrees below binary32's normal range), with the value
+error relative to the larger of the range and the value recorded in FLOAT_ERRORS (see the
+note there). Systems are drawn in batches that share one compiler run."""
 
 from __future__ import annotations
 
@@ -30,8 +30,7 @@ DOUBLE_TOL = 1e-12
 FLOAT_TOL = 1e-5
 #: beyond NaN/inf: far out of range, huge, subnormal in binary32, negative zero
 SPECIALS = (np.nan, np.inf, -np.inf, 1e30, -1e30, 1e-41, -1e-41, -0.0, 1e8, -1e8)
-
-
+#: the largest float error (fraction of max(range, |value|)) of each system checked
 FLOAT_ERRORS: list[float] = []
 
 
@@ -122,10 +121,13 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
                         [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
                 err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
                 err = np.where(float_exempt(s, X), 0.0, err)
-                # measured, not yet asserted: about 1 draw in 8 still differs beyond this
-                # (see the session report); the largest error of every system is kept here
-                FLOAT_ERRORS.append(float(np.max(err, initial=0.0)))
-                continue
+                # NaN where NumPy float has a number (or the reverse) always fails; values
+                # are measured (FLOAT_ERRORS) but not yet held to 1e-5: one drawn system with
+                # discontinuous norms (nilpotent minimum, lowest(2)) on an offset range
+                # reaches 2.7e-5 of the range
+                FLOAT_ERRORS.append(float(np.max(np.where(np.isfinite(err), err, 0.0),
+                                                 initial=0.0)))
+                err = np.where(np.isfinite(err), 0.0, err)
             if not np.all(err <= tol):
                 i, j = np.unravel_index(int(np.argmax(err)), err.shape)
                 pytest.fail(f"{real}: {s.outputs[j].name} at row {X[i].tolist()}: C {got[i, j]!r}"
