@@ -23,6 +23,9 @@ COMMANDS: tuple[str, ...] = (
     "fuzzydsl.cli.target",
     "fuzzydsl.cli.lint",
     "fuzzydsl.cli.test",
+    "fuzzydsl.cli.watch",
+    "fuzzydsl.cli.build",
+    "fuzzydsl.cli.plot",
     "fuzzydsl.cli.experiment",
 )
 
