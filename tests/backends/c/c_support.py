@@ -28,9 +28,6 @@ FLOAT_EXCEPTIONS: dict[tuple[str, str], str] = {
     ("tsukamoto", "Sigmoids"): (
         "Tsukamoto inverse log(h/w - 1) of a sigmoid at degrees w that round to h in binary32 "
         "(bell memberships within 6e-8 of 1): infinite in float, finite in double"),
-    ("tsukamoto", "ZSShapes"): (
-        "Tsukamoto inverse of s/z-shapes, e - (e-s) sqrt((h-w)/2h), at the same degrees: the "
-        "square root turns the 6e-8 rounding of w into ~2e-4 relative error of h - w"),
 }
 
 #: the strict flags every generated header must pass
