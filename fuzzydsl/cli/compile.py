@@ -17,6 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from fuzzydsl.cli._dialect import add_dialect_option
 from fuzzydsl.errors import FzError
 
 
@@ -39,8 +40,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "auto (every shape except the piecewise-linear triangle, trapezoid and "
                         "rectangle; linear, constant and function terms never), always, never "
                         "(smallest flash)")
+    p.add_argument("--rule-tables", default="auto", choices=("auto", "always", "never"),
+                   help="rule blocks as static const index tables and a loop: auto (blocks "
+                        "of 64 rules or more), always, never (one statement per rule)")
     p.add_argument("-o", "--output", default=None, metavar="OUT.h",
                    help="where to write the header (default: standard output)")
+    add_dialect_option(p)
     p.set_defaults(func=run)
 
 
@@ -49,8 +54,9 @@ def run(args: argparse.Namespace) -> int:
     import fuzzydsl
     from fuzzydsl.backends.c import render_header
 
-    system = fuzzydsl.load(args.file)
-    text = render_header(system, real=args.real, prefix=args.prefix, tables=args.tables)
+    system = fuzzydsl.load(args.file, dialect=args.dialect)
+    text = render_header(system, real=args.real, prefix=args.prefix, tables=args.tables,
+                         rule_tables=args.rule_tables)
     if args.output is None or args.output == "-":
         sys.stdout.write(text)
         return 0

@@ -26,7 +26,11 @@ from fuzzydsl.errors import FzError, Span
 EXPERIMENTS: dict[str, str] = {
     "orientation-coupling": "fuzzydsl.experiments.orientation_coupling",
     "path-following": "fuzzydsl.experiments.path_following",
+    "shape-selection": "fuzzydsl.experiments.shape_selection",
+    "configurations": "fuzzydsl.experiments.configurations",
+    "path-suite": "fuzzydsl.experiments.path_suite",
     "table-v": "fuzzydsl.experiments.table_v",
+    "statics": "fuzzydsl.experiments.statics",
 }
 
 DEFAULT_ROBOT = "robots/cr3.yaml"

@@ -29,6 +29,7 @@ from fuzzydsl.ir.names import (
     SYSTEM_KINDS,
     TNORMS,
     WEIGHTINGS,
+    is_hedge,
     is_identifier,
 )
 from fuzzydsl.messages import PROPOSITION_FORM, TABLE_MESSAGES
@@ -156,7 +157,11 @@ class _Checker:
                 elif d.grid == "exact" and d.resolution is not None:
                     self.report(f"output '{o.name}': an exact integral has no resolution",
                                 d.span or o.span)
-                elif d.grid == "linspace" and d.resolution is not None and d.resolution < 2:
+                elif d.grid == "trapezoid" and d.kind == "bisector":
+                    self.report(f"output '{o.name}': the bisector has no trapezoid-grid form",
+                                d.span or o.span, "use grid linspace or midpoint")
+                elif (d.grid in ("linspace", "trapezoid") and d.resolution is not None
+                      and d.resolution < 2):
                     self.report(f"output '{o.name}': a linspace grid needs resolution >= 2",
                                 d.span or o.span)
             if d.weighting is not None:
@@ -272,7 +277,7 @@ class _Checker:
                         f"'is' in the middle of a proposition; {PROPOSITION_FORM}")
             return var
         for i, h in enumerate(p.hedges):
-            if h not in HEDGES:
+            if not is_hedge(h):
                 self.report(f"unknown hedge '{h}'", p.span, suggest(h, HEDGES) or (
                     PROPOSITION_FORM))
             elif h == "any" and (consequent or i != len(p.hedges) - 1 or p.term is not None):

@@ -1,0 +1,283 @@
+r"""The Cosserat-rod plant (``plant.model: cosserat``): same interface as :class:`~fuzzydsl.sim.
+plant.Plant` (``reset``, ``step(motor_mm, t)``, ``schedule_tip_load``, ``tip_mass``), but the
+shape comes from the rod mechanics (:mod:`fuzzydsl.sim.cosserat`), not from PCC formulas.
+
+The actuation chain per control period:
+
+1. **Backlash** — each cable end follows its motor through a play operator of width
+   ``plant.backlash_mm`` (as the PCC plant).
+2. **Cable elasticity, slack** — cable ``i`` carries :math:`T_i = k[\Delta\ell_i - y_i +
+   T_{pre}/k]_+`: the motor position ``y`` (after the play), the change of the cable's path
+   length :math:`\Delta\ell_i` in the *bent* rod (integrated along the rod, not the arc
+   formula), the pretension. Solved together with the rod (coupled shooting,
+   :meth:`RodSolver.solve_displacements`).
+3. **Capstan friction at the disks, direction dependent** — along the robot the tension is
+   :math:`T_i(s) = T_i\,e^{-\mu\sigma_i\psi(s)}`, :math:`\psi(s)` the wrap angle from the
+   motor to ``s`` (``plant.routing_wrap_deg`` plus the backbone's bending up to ``s``, from the
+   previous step's shape), :math:`\sigma_i\in[-1, 1]` the sliding state: +1 while the cable is
+   being pulled in (tension drops towards the anchor), -1 while it is paid out (it rises), in
+   between while it sticks; :math:`\sigma` moves by :math:`-\Delta y/w`,
+   :math:`w = 2\mu\psi_{tot}T/k` (the stretch that reverses the friction). That is the
+   hysteresis of a real tendon robot.
+4. **Loads** — the rod's and disks' weights (``rod:``) and the tip mass of the schedule, under
+   ``plant.gravity_*``.
+5. **Hole misalignment, sensor** — as the PCC plant (the rod's tendons sit at the misaligned
+   hole angles; the same marker/orientation noise).
+
+``plant.effects.elasticity: false`` has no meaning here (the rod needs elastic cables to be
+position controlled); ``friction``, ``backlash``, ``misalignment``, ``tip_load`` and the sensor
+noise switch as in the PCC plant. A robot whose rod solve does not converge (even by load
+continuation) is *diverged*: ``plant.diverged[b]`` / ``state.diverged`` is set and its pose is
+NaN from then on (the experiments report ``diverged: true``); the other robots of the batch go
+on.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fuzzydsl.errors import FzError
+from fuzzydsl.robot.config import RobotConfig
+from fuzzydsl.robot.kinematics import pitch_yaw_roll
+from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
+from fuzzydsl.sim.params import PlantParams, build_params
+from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, TrueState
+
+Array = NDArray[np.float64]
+
+
+class CosseratPlant:
+    """A batch of Cosserat-rod robots; see the module docstring."""
+
+    def __init__(self, robot: RobotConfig | Sequence[RobotConfig], batch: int | None = None,
+                 seed: int | None = 0, fast: bool | None = None) -> None:
+        del fast  # one kernel serves every batch size
+        if isinstance(robot, RobotConfig):
+            robots = [robot] * (1 if batch is None else int(batch))
+        else:
+            robots = list(robot)
+            if batch is not None and batch != len(robots):
+                raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
+        if not robots:
+            raise ValueError("a plant needs at least one robot")
+        self.robots: tuple[RobotConfig, ...] = tuple(robots)
+        self.batch = len(robots)
+        self.period_s = robots[0].controller.period_s
+        self._rng = np.random.default_rng(seed)
+        self.params: PlantParams = build_params(robots, self._rng)
+        self._scalar = None   # read by the shared schedule_tip_load
+        self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(robots)]
+        self.solvers = [RodSolver(m, consistent=False) for m in self.models]
+        self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
+        shapes = {(m.h.size, m.n_tendons) for m in self.models}
+        self._batched = len(shapes) == 1
+        if self._batched:
+            self._stack()
+        self.reset()
+
+    def _stack(self) -> None:
+        """Stacked arrays of the batch kernel (all robots on the same grid)."""
+        ms = self.models
+        self._bh = np.stack([m.h for m in ms])
+        self._bkse = np.stack([m.kse for m in ms])
+        self._bkbt = np.stack([m.kbt for m in ms])
+        self._bmpl = np.stack([m.mass_per_length for m in ms])
+        self._bnode = np.stack([m.node_mass for m in ms])
+        self._bact = np.stack([m.act for m in ms])
+        self._br = np.stack([m.r for m in ms])
+        self._bell0 = np.stack([m.tendon_lengths0 for m in ms])
+        self._bscale = np.stack([s._scale_tol[True][0] for s in self.solvers])
+        self._btol = np.stack([s._scale_tol[True][1] for s in self.solvers])
+        b, nt = len(ms), ms[0].n_tendons
+        nx = 3 + nt
+        self._brec = np.zeros((b, ms[0].h.size + 1, 15 + nt + 6))
+        self._bx = np.zeros((b, nx))
+        self._bjac = np.zeros((b, nx, nx))
+        self._bjac_ok = np.zeros(b, dtype=np.bool_)
+        self._bx_older = np.zeros((b, nx))
+        self._bhas_older = np.zeros(b, dtype=np.bool_)
+        self._bvu = np.zeros((b, 6))
+        self._bvu[:, 2] = 1.0
+        self._bx[:, 3:] = self.params.pretension
+        self._last_loads: tuple[Array, Array, Array] | None = None
+
+    @property
+    def time(self) -> float:
+        """Time of the last step (0 after ``reset``)."""
+        return self._t
+
+    @property
+    def hole_angles_rad(self) -> Array:
+        """The true (possibly misaligned) hole angles ``(B, 12)``."""
+        return self.params.beta
+
+    def schedule_tip_load(self, events: Sequence[tuple[float, float, float]],
+                          rows: ArrayLike | None = None) -> None:
+        """As :meth:`fuzzydsl.sim.plant.Plant.schedule_tip_load`."""
+        from fuzzydsl.sim.plant import Plant
+
+        Plant.schedule_tip_load(self, events, rows)  # type: ignore[arg-type]
+
+    def tip_mass(self, t: float) -> Array:
+        """Mass (kg) hanging at each robot's tip at time ``t``, ``(B,)``."""
+        ev = self.params.events
+        on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
+        return (ev[:, :, 0] * on).sum(axis=1)
+
+    def reset(self) -> tuple[Measurement, TrueState]:
+        """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
+        self._t = 0.0
+        self._y = np.zeros((self.batch, 12))
+        #: robots whose rod solve did not converge: their state is NaN from then on
+        self.diverged = np.zeros(self.batch, dtype=bool)
+        self._sigma = np.zeros((self.batch, 12))
+        for s in self.solvers:
+            s.reset()
+        if self._batched:
+            self._stack()
+        self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
+        self._tension = self.params.pretension.copy()
+        return self._settle(self.tip_mass(0.0))
+
+    def step(self, motor_mm: ArrayLike, t: float | None = None) -> tuple[Measurement, TrueState]:
+        """Move the motors to ``motor_mm`` (``(12,)`` or ``(B, 12)``) and settle at ``t``."""
+        t = self._t + self.period_s if t is None else float(t)
+        u = np.asarray(motor_mm, dtype=float)
+        if u.shape == (12,):
+            u = np.broadcast_to(u, (self.batch, 12))
+        elif u.shape != (self.batch, 12):
+            raise FzError(f"motor displacements must have shape (12,) or ({self.batch}, 12), "
+                          f"got {u.shape}")
+        p = self.params
+        half = 0.5 * p.backlash[:, None]
+        y_new = np.clip(self._y, u - half, u + half)
+        # friction sliding state: pulling in (dy < 0) drives sigma to +1
+        psi_tot = p.wrap0[:, None] + np.array([w[-1] if w.size else 0.0
+                                               for w in self._wrap_steps])[:, None]
+        width = 2.0 * p.friction[:, None] * psi_tot * self._tension / p.k_cable
+        dy = y_new - self._y
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ds = np.where(width > 1e-12, -dy / np.maximum(width, 1e-12), -np.sign(dy) * 2.0)
+        self._sigma = np.clip(self._sigma + ds, -1.0, 1.0)
+        self._y = y_new
+        self._t = t
+        return self._settle(self.tip_mass(t))
+
+    def _profile(self, b: int) -> Array:
+        p = self.params
+        psi = p.wrap0[b] + self._wrap_steps[b]
+        return np.exp(-p.friction[b] * self._sigma[b][None, :] * psi[:, None])
+
+    def _solve_one(self, b: int, mass: float) -> object | None:
+        """One robot's rod solve (with continuation); ``None`` when it did not converge,
+        which marks the robot diverged from then on."""
+        p = self.params
+        g = p.gravity[b]
+        if self.diverged[b] or not np.all(np.isfinite(self._y[b])):
+            self.diverged[b] = True
+            return None
+        sol = self.solvers[b].solve_displacements(self._y[b], p.k_cable[b], p.pretension[b],
+                                                  tip_force=mass * g, gravity=g,
+                                                  profile=self._profile(b))
+        if not sol.converged:
+            self.diverged[b] = True
+            return None
+        return sol
+
+    def _solve_batched(self, mass: Array) -> tuple[Array, Array, Array, Array]:
+        from fuzzydsl.sim import cosserat_kernel as ker
+        from fuzzydsl.sim.cosserat import MAX_ITER, SLACK_TOL_N
+
+        p = self.params
+        b_n = self.batch
+        prof = np.stack([self._profile(b) for b in range(b_n)]) * self._bact
+        stretch0 = p.pretension / p.k_cable - self._y
+        status = np.zeros(b_n, dtype=np.int64)
+        evals = np.zeros(b_n, dtype=np.int64)
+        self.diverged |= ~np.isfinite(self._y).all(axis=1)
+        ker.solve_batch(self._bx, self._bjac, self._bjac_ok, self._bx_older, self._bhas_older,
+                        self._bh, self._bkse, self._bkbt, self._bmpl, self._bnode, p.gravity,
+                        mass[:, None] * p.gravity, prof, self._bact, self._br, p.k_cable,
+                        np.nan_to_num(stretch0), self._bell0, self._bscale, self._btol,
+                        MAX_ITER, self._bvu, self._brec, self.diverged, status, evals)
+        for b in np.flatnonzero((status == 1) | (status == 2)):  # continuation on failures
+            solver = self.solvers[b]
+            solver._x[True][:] = self._bx[b]
+            solver._jac[True][:] = self._bjac[b]
+            solver._jac_ok[True] = bool(self._bjac_ok[b])
+            solver._vu[True][:] = self._bvu[b]
+            if self._last_loads is None:
+                solver._last.pop(True, None)
+            else:  # the loads the warm start belongs to, for the continuation
+                lm, lprof, ls0 = self._last_loads
+                solver._last[True] = (np.zeros(12), lm[b] * p.gravity[b], np.zeros(3),
+                                      p.gravity[b], lprof[b], ls0[b])
+            if self._solve_one(b, mass[b]) is None:
+                continue
+            self._bx[b], self._bjac[b] = solver._x[True], solver._jac[True]
+            self._bjac_ok[b], self._bvu[b] = True, solver._vu[True]
+            self._bhas_older[b] = False
+            self._brec[b] = solver._rec
+        rec = self._brec
+        self._last_loads = (mass.copy(), prof, stretch0)
+        nodes = self.models[0].section_end_nodes
+        ends = rec[:, nodes, 0:3]
+        frames = rec[:, :, 3:12].reshape(b_n, -1, 3, 3)
+        rots = frames[:, -1]
+        sec_rots = frames[:, nodes]
+        x_t = self._bx[:, 3:]
+        tension = np.where(x_t > SLACK_TOL_N, x_t, 0.0)
+        if self.diverged.any():
+            ends, rots, sec_rots = ends.copy(), rots.copy(), sec_rots.copy()
+            for arr in (ends, rots, sec_rots, tension):
+                arr[self.diverged] = np.nan
+        dim = 15 + 12
+        kappa = np.hypot(rec[:, 1:, dim + 3], rec[:, 1:, dim + 4])
+        wrap = np.cumsum(kappa * self._bh, axis=1)
+        for b in range(b_n):
+            self._wrap_steps[b] = np.concatenate([[0.0], wrap[b, :-1]])
+        return ends, rots, sec_rots, tension
+
+    def _settle(self, mass: Array) -> tuple[Measurement, TrueState]:
+        p = self.params
+        b_n = self.batch
+        if self._batched:
+            ends, rots, sec_rots, tension = self._solve_batched(mass)
+        else:
+            ends = np.zeros((b_n, 3, 3))
+            rots = np.zeros((b_n, 3, 3))
+            sec_rots = np.zeros((b_n, 3, 3, 3))
+            tension = np.zeros((b_n, 12))
+            for b in range(b_n):
+                sol = self._solve_one(b, mass[b])
+                if sol is None:
+                    ends[b] = rots[b] = sec_rots[b] = tension[b] = np.nan
+                    continue
+                model = self.models[b]
+                ends[b] = sol.positions[model.section_end_nodes]
+                rots[b] = sol.tip_rotation
+                sec_rots[b] = sol.rotations[model.section_end_nodes]
+                tension[b] = sol.tensions
+                self._wrap_steps[b] = _wrap(sol.strains, model.h)
+        self._tension = tension
+        bend = section_bend(sec_rots, np.arange(3))
+        pitch, yaw, roll = pitch_yaw_roll(rots)
+        pitch_d, yaw_d, roll_d = np.degrees(pitch), np.degrees(yaw), np.degrees(roll)
+        z = self._rng.standard_normal((b_n, NOISE_PER_STEP))
+        markers = np.concatenate([np.zeros((b_n, 1, 3)), ends], axis=1)
+        markers = markers + p.sigma_pos[:, None, None] * z[:, :12].reshape(-1, 4, 3)
+        meas = Measurement(self._t, markers, pitch_d + p.sigma_ang * z[:, 12],
+                           yaw_d + p.sigma_ang * z[:, 13])
+        state = TrueState(self._t, bend, ends, rots, pitch_d, yaw_d, roll_d, tension,
+                          self._y.copy(), tension <= 0.0, mass)
+        state.diverged = self.diverged.copy()  # type: ignore[attr-defined]
+        return meas, state
+
+
+def _wrap(strains: Array, h: Array) -> Array:
+    """Wrap angle of the cables at the start of each step: bending accumulated from the base."""
+    kappa = np.hypot(strains[1:, 3], strains[1:, 4])
+    return np.concatenate([[0.0], np.cumsum(kappa * h)[:-1]])
