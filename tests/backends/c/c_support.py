@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import zlib
 from functools import cache
 from pathlib import Path
 
@@ -28,6 +29,10 @@ FLOAT_EXCEPTIONS: dict[tuple[str, str], str] = {
     ("tsukamoto", "Sigmoids"): (
         "Tsukamoto inverse log(h/w - 1) of a sigmoid at degrees w that round to h in binary32 "
         "(bell memberships within 6e-8 of 1): infinite in float, finite in double"),
+    ("tsukamoto", "ZSShapes"): (
+        "Tsukamoto inverse of s/z-shapes, e - (e-s) sqrt((h-w)/2h), at the same degrees: the "
+        "square root turns the 6e-8 rounding of w into ~2e-4 relative error of h - w (seen "
+        "at 3.5e-5 of the range on the seeded rows; an earlier, path-dependent seed hid it)"),
 }
 
 #: the strict flags every generated header must pass
@@ -48,6 +53,11 @@ def example_files() -> list[Path]:
 def file_id(path: Path) -> str:
     base = PACKAGE_EXAMPLES if PACKAGE_EXAMPLES in path.parents else SHARED.parent
     return str(path.relative_to(base))
+
+
+def stable_seed(path: Path) -> int:
+    """A seed per example that does not depend on where the checkout lies."""
+    return zlib.crc32(path.name.encode())
 
 
 @cache

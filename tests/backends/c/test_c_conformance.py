@@ -18,6 +18,7 @@ from c_support import (
     load,
     random_inputs,
     scaled_error,
+    stable_seed,
     tool,
 )
 
@@ -47,7 +48,7 @@ def test_all_examples_present() -> None:
 def test_c_equals_numpy(compiled: tuple[str, dict], path) -> None:
     real, evaluators = compiled
     system = load(path)
-    X = random_inputs(system, ROWS, seed=len(str(path)))
+    X = random_inputs(system, ROWS, seed=stable_seed(path))
     if real == "float":
         X = X.astype(np.float32).astype(float)  # what a float controller can be given
     ref = NumpyEvaluator(system).evaluate(X)
@@ -71,7 +72,7 @@ def test_float_exceptions_are_real(compiled: tuple[str, dict]) -> None:
         path = next(p for p in FILES if p.stem == stem)
         system = load(path)
         j = system.output_names.index(name)
-        X = random_inputs(system, ROWS, seed=len(str(path))).astype(np.float32).astype(float)
+        X = random_inputs(system, ROWS, seed=stable_seed(path)).astype(np.float32).astype(float)
         ref = NumpyEvaluator(system).evaluate(X)
         err = scaled_error(system, ref, evaluators[path].evaluate(X), real == "float")[:, j]
         if real == "float":
@@ -125,7 +126,7 @@ def test_float_with_huge_and_subnormal_rows(compiled: tuple[str, dict]) -> None:
         pytest.skip("the double build is held to NumPy by test_c_equals_numpy")
     for path in FILES:
         system = load(path)
-        X = special_inputs(system, 30, seed=len(str(path))).astype(np.float32).astype(float)
+        X = special_inputs(system, 30, seed=stable_seed(path)).astype(np.float32).astype(float)
         want = NumpyEvaluator(binary32(system)).evaluate(X)
         got = evaluators[path].evaluate(X)
         width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+import zlib
 from pathlib import Path
 
 import fuzzylite as fl
@@ -12,6 +13,11 @@ PACKAGE_EXAMPLES = Path(fl.__file__).resolve().parent / "examples"
 SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "conformance" / "fuzzylite"
 FLD_ATOL = 1e-6  # .fld values are printed with 9 decimals
 AGREE_ATOL = 1e-12  # reference interpreter vs NumPy backend
+
+
+def stable_seed(path: Path) -> int:
+    """A seed per example that does not depend on where the checkout lies."""
+    return zlib.crc32(path.name.encode())
 
 
 def package_files() -> list[Path]:

@@ -35,6 +35,7 @@ from fld_data import (  # noqa: E402
     pyfuzzylite_rows,
     read_fld,
     shared_files,
+    stable_seed,
 )
 
 import fuzzydsl  # noqa: E402
@@ -134,7 +135,7 @@ def _random_rows(system: fuzzydsl.ir.System, n: int, seed: int) -> np.ndarray:
 @pytest.mark.parametrize("path", ALL, ids=_id)
 def test_live_pyfuzzylite_on_random_inputs(path: Path) -> None:
     system, _, _ = _data(path)
-    X = _random_rows(system, 200, seed=len(str(path)))
+    X = _random_rows(system, 200, seed=stable_seed(path))
     ours = fuzzydsl.compile(system).evaluate(X)
     theirs = pyfuzzylite_rows(path, X)
     dev = deviation(ours, theirs)
