@@ -168,7 +168,8 @@ DEFUZZIFIER_ALIASES: dict[str, str] = {
     "wtsum": "weighted_sum",
 }
 WEIGHTINGS: tuple[str, ...] = ("automatic", "takagi_sugeno", "tsukamoto")
-GRIDS: tuple[str, ...] = ("midpoint", "linspace", "trapezoid")
+#: ``exact``: no grid, the closed-form integral (fuzzydsl.semantics.exact)
+GRIDS: tuple[str, ...] = ("midpoint", "linspace", "trapezoid", "exact")
 DEFAULT_RESOLUTION = 1000  # fuzzylite's default
 
 #: Optional settings and their defaults (fuzzylite's): the one list that docs/language.md,

@@ -154,6 +154,9 @@ class _Checker:
                 if not integral:
                     self.report(f"output '{o.name}': grid is for integral defuzzifiers only",
                                 d.span or o.span)
+                elif d.grid == "exact" and d.resolution is not None:
+                    self.report(f"output '{o.name}': an exact integral has no resolution",
+                                d.span or o.span)
                 elif d.grid == "trapezoid" and d.kind == "bisector":
                     self.report(f"output '{o.name}': the bisector has no trapezoid-grid form",
                                 d.span or o.span, "use grid linspace or midpoint")

@@ -3,12 +3,21 @@
  * Do not edit: regenerate from the rule file (fuzzydsl compile --target c).
  *
  * C99, no allocation, no I/O, reentrant: the only libraries used are <math.h>, <stddef.h>.
+ * libm functions called: expf, fabsf, frexpf, ldexpf (and the isnan/isinf/isfinite macros).
  * Include it anywhere; the functions are `static inline` unless SUGENO_TIP_API is defined
  * (define it empty in one .c file to get external definitions instead).
  *
  * sugeno_tip_eval() evaluates one step: in[SUGENO_TIP_N_INPUTS] -> out[SUGENO_TIP_N_OUTPUTS], both in the
  * system's declaration order (see the index macros below). Out-of-range, NaN and infinite
  * inputs give the values the fuzzydsl reference semantics define (NaN where nothing fires).
+ *
+ * float (binary32) exception: activation degrees below 1.2e-38 lose precision and below
+ * 1.4e-45 become 0 (a product of tiny memberships, a Gaussian or bell far outside its range,
+ * chained hedges, subnormal inputs on a shoulder). Where every degree of an output is that
+ * small, float gives NaN (or the output's default) or a value off by up to ~1e-3 of the range,
+ * while double still has a number, decided by degrees binary32 cannot hold. Outputs far beyond
+ * their range (Takagi-Sugeno terms at huge inputs) carry binary32's relative error of the
+ * value, not of the range. Use the double header, lock_range on the inputs, or a default.
  */
 #ifndef FUZZYDSL_SUGENO_TIP_H
 #define FUZZYDSL_SUGENO_TIP_H
@@ -18,6 +27,13 @@
 
 #ifndef NAN
 #error "fuzzydsl needs NAN and INFINITY from <math.h> (IEEE 754 floating point)"
+#endif
+
+/* -ffast-math implies -ffinite-math-only: isnan() folds to 0 and NaN/inf inputs (and "no rule
+   fired", which is NaN) would give wrong numbers silently. -ffast-math -fno-finite-math-only
+   is fine, as are -Os/-O3 and -fsingle-precision-constant. */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#error "fuzzydsl: built with -ffinite-math-only (-ffast-math): NaN/inf handling is part of this header's semantics; add -fno-finite-math-only"
 #endif
 
 #define SUGENO_TIP_FORMAT_VERSION 1
@@ -103,9 +119,17 @@ SUGENO_TIP_API void sugeno_tip_eval(const sugeno_tip_real *in, sugeno_tip_real *
     sugeno_tip_real o0;
     sugeno_tip_real num14 = 0.0f;
     sugeno_tip_real den15 = 0.0f;
-    num14 += g3 * (5.0f); den15 += g3;
-    num14 += g13 * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += g13;
-    num14 += g8 * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += g8;
+    sugeno_tip_real wm16 = 0.0f;
+    if (fabsf(g3) > wm16) { wm16 = fabsf(g3); }
+    if (fabsf(g13) > wm16) { wm16 = fabsf(g13); }
+    if (fabsf(g8) > wm16) { wm16 = fabsf(g8); }
+    int ex17 = 0;
+    if (wm16 > 0.0f && wm16 < 8.6736174e-19f) {
+        (void)frexpf(wm16, &ex17);
+    }
+    num14 += ldexpf(g3, -ex17) * (5.0f); den15 += ldexpf(g3, -ex17);
+    num14 += ldexpf(g13, -ex17) * ((0.5f * x0 + 0.5f * x1 + 10.0f)); den15 += ldexpf(g13, -ex17);
+    num14 += ldexpf(g8, -ex17) * ((1.0f * x0 + 0.5f * x1 + 15.0f)); den15 += ldexpf(g8, -ex17);
     o0 = num14 / den15;
     if (isnan(o0)) { o0 = 0.0f; }
     out[0] = o0;

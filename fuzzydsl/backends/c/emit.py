@@ -15,6 +15,7 @@ consequent hedges, triggered degrees mapped NaN -> 0, -inf -> 0, +inf -> 1), out
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,6 +28,7 @@ from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics import activation as act
+from fuzzydsl.semantics.exact import GL2
 from fuzzydsl.semantics.hedges import apply_hedges
 from fuzzydsl.semantics.kinds import is_integral
 
@@ -478,6 +480,74 @@ def _c_comment(text: str) -> str:
                    for c in text)
 
 
+#: helpers that call each libm function (the generated body calls them through these)
+_LIBM_HELPERS: dict[str, tuple[str, ...]] = {
+    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "spike"),
+    "sqrt": ("semi_ellipse", "arc", "qroots"),
+    "cos": ("cosine",),
+    "pow": ("bell",),
+    "fabs": ("bell", "sigmoid_difference", "spike", "arc"),
+    "fmod": ("mod",),
+    "nearbyint": ("round",),
+}
+
+
+def _share_equal(body: list[str], real: str) -> list[str]:
+    """Common subexpressions: a top-level ``const`` local whose initialiser is the text of an
+    earlier top-level one becomes that one (the same rule prefix in several rules, the same
+    degree mapped for several consequents). Top-level definitions dominate all that follows,
+    and the initialisers are pure, so values do not change."""
+    decl = re.compile(r"^    const " + re.escape(real) + r" ([A-Za-z_][A-Za-z_0-9]*) = (.*);$")
+    seen: dict[str, str] = {}
+    alias: dict[str, str] = {}
+    out: list[str] = []
+    tok = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+    assigned = re.compile(r"([A-Za-z_][A-Za-z_0-9]*)(?:\[[^\]]*\])?\s*[-+*/]?=(?!=)")
+    bumped = re.compile(r"(?:\+\+|--)([A-Za-z_][A-Za-z_0-9]*)")
+    for line in body:
+        if alias:
+            line = tok.sub(lambda m: alias.get(m.group(0), m.group(0)), line)
+        m = decl.match(line)
+        if m:
+            name, expr = m.group(1), m.group(2)
+            if expr in seen:
+                alias[name] = seen[expr]
+                continue
+            seen[expr] = name
+        else:  # an assignment invalidates every initialiser that reads what it assigns
+            hit = set(assigned.findall(line)) | set(bumped.findall(line))
+            if hit:
+                seen = {e: n for e, n in seen.items() if not hit & set(tok.findall(e))}
+        out.append(line)
+    return out
+
+
+def _drop_unused(body: list[str], members: list[str], real: str
+                 ) -> tuple[list[str], list[str]]:
+    """Leave out ``const`` locals nothing reads (a grid point whose terms are all tabulated,
+    a degree whose rule's consequent is disabled...): they would fail ``-Wunused-variable``.
+    The initialisers are side-effect free, so this changes no value."""
+    import re
+
+    decl = re.compile(r"^\s*const " + re.escape(real) + r" ([A-Za-z_][A-Za-z_0-9]*)(\[\d+\])? = ")
+    lines = [("m", x) for x in members] + [("b", x) for x in body]
+    while True:
+        text = "\n".join(x for _, x in lines)
+        counts: dict[str, int] = {}
+        for tok in re.findall(r"[A-Za-z_][A-Za-z_0-9]*", text):
+            counts[tok] = counts.get(tok, 0) + 1
+        keep = []
+        for where, x in lines:
+            m = decl.match(x)
+            if m and counts.get(m.group(1), 0) == 1 and x.rstrip().endswith(";"):
+                continue
+            keep.append((where, x))
+        if len(keep) == len(lines):
+            break
+        lines = keep
+    return [x for w, x in lines if w == "b"], [x for w, x in lines if w == "m"]
+
+
 def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             tables: str = "auto", rule_tables: str = "auto") -> dict[str, Any]:
     """The template view of ``system`` for C type ``real`` and name ``prefix``; ``tables``
@@ -501,7 +571,6 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             em.block(b)
     for o in em.outs.values():
         em.output(o)
-    body = em.lines
     inputs_decl = []
     for i, v in enumerate(system.inputs):
         if i not in em.used_inputs:
@@ -511,6 +580,22 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         else:
             e = f"in[{i}]"
         inputs_decl.append(f"    const {names.real} x{i} = {e};")
+    body, prologue = _drop_unused(_share_equal(em.lines, names.real),
+                                  inputs_decl + em.membership_lines, names.real)
+    # helpers and tables only the dropped lines called are left out too
+    text = "\n".join(body + prologue)
+    deps = {"pi_shape": ("s_curve", "z_curve"), "s_shape": ("s_curve",),
+            "z_shape": ("z_curve",), "sigmoid_difference": ("logistic",),
+            "sigmoid_product": ("logistic",), "interp": ("lerp",),
+            "exact_centroid": ("qroots", "sort_reals", "exact_y", "exact_branch",
+                               "exact_off")}
+    used = {h for h in em.x.used if names.helper(h) in text}
+    for h in list(used):
+        used.update(deps.get(h, ()))
+    libm = sorted({r.fn(f) for f in ("exp", "sqrt", "cos", "pow", "fabs", "fmod", "nearbyint",
+                                     "frexp", "ldexp")
+                   if re.search(r"\b" + r.fn(f) + r"\(", text)
+                   or any(h in used for h in _LIBM_HELPERS.get(f, ()))})
     in_parts = unique_macro_parts(system.input_names)
     out_parts = unique_macro_parts(system.output_names)
     helper_names = {h: names.helper(h) for h in em.x.used}
@@ -530,11 +615,13 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             {"index": j, "macro": names.output_macro(p), "name": o.name}
             for j, (o, p) in enumerate(zip(system.outputs, out_parts, strict=True))
         ],
-        "uses_in": bool(em.used_inputs),
-        "prologue": inputs_decl + em.membership_lines,
+        "uses_in": any("in[" in line for line in prologue),
+        "prologue": prologue,
         "body": body,
-        "used": sorted(em.x.used),
-        "tables": [{"name": n, "literals": v} for n, v in em.x.tables],
+        "used": sorted(used),
+        "libm": libm,
+        "gl2": GL2,
+        "tables": [{"name": n, "literals": v} for n, v in em.x.tables if n in text],
         "index_tables": em.index_tables,
         "H": helper_names,
         "nan": nan,

@@ -42,6 +42,22 @@ def emit_weighted(em: _Emitter, o: _Out, v: str) -> None:
     num, den = em.tmp("num"), em.tmp("den")
     em.emit(f"{R} {num} = {zero};")
     em.emit(f"{R} {den} = {zero};")
+    # float: weights scaled by a power of two near the largest (exact, no new rounding), so
+    # that w * z and the sums do not underflow when every weight is tiny (weights binary32
+    # cannot hold at all are the header's stated exception); double keeps NumPy's rounding
+    scale = None
+    if em.real.is_float and len(groups) > 0:
+        big = em.tmp("wm")
+        em.emit(f"{R} {big} = {zero};")
+        for g in groups:
+            upd = (f"if ({em.real.fn('fabs')}({g.value}) > {big}) {{ "
+                   f"{big} = {em.real.fn('fabs')}({g.value}); }}")
+            em.emit(upd if g.flag is None else f"if ({g.flag}) {{ {upd} }}")
+        scale = em.tmp("ex")
+        em.emit(f"int {scale} = 0;")
+        em.emit(f"if ({big} > {zero} && {big} < {em.L(2.0 ** -60)}) {{")
+        em.emit(f"    (void){em.real.fn('frexp')}({big}, &{scale});")
+        em.emit("}")
     for g in groups:
         assert g.value is not None
         if weighting == "tsukamoto":
@@ -52,14 +68,17 @@ def emit_weighted(em: _Emitter, o: _Out, v: str) -> None:
             z = em.x.inverse(g.term, g.value)
         else:
             z = em.term_value(g.term, g.value)
-        upd = f"{num} += {g.value} * ({z}); {den} += {g.value};"
+        w = g.value if scale is None else f"{em.real.fn('ldexp')}({g.value}, -{scale})"
+        upd = f"{num} += {w} * ({z}); {den} += {w};"
         em.emit(upd if g.flag is None else f"if ({g.flag}) {{ {upd} }}")
     if o.triggered_static:
         present = "1"
     else:
         flags = sorted({g.flag for g in groups if g.flag is not None})
         present = " || ".join(flags) if flags else "0"
-    value = f"{num} / {den}" if dfz.kind == "weighted_average" else f"({num} / {den}) * {den}"
+    raw_den = den if scale is None else f"{em.real.fn('ldexp')}({den}, {scale})"
+    value = (f"{num} / {den}" if dfz.kind == "weighted_average"
+             else f"({num} / {den}) * {raw_den}")
     if present == "1":
         em.emit(f"{v} = {value};")
     else:

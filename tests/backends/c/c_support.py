@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import zlib
 from functools import cache
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import numpy as np
 
 import fuzzydsl
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.ir.serialize import from_data, to_data
 
 REPO = Path(__file__).resolve().parents[3]
 SHARED = REPO / ".." / "shared" / "conformance" / "fuzzylite"
@@ -29,7 +31,8 @@ FLOAT_EXCEPTIONS: dict[tuple[str, str], str] = {
         "(bell memberships within 6e-8 of 1): infinite in float, finite in double"),
     ("tsukamoto", "ZSShapes"): (
         "Tsukamoto inverse of s/z-shapes, e - (e-s) sqrt((h-w)/2h), at the same degrees: the "
-        "square root turns the 6e-8 rounding of w into ~2e-4 relative error of h - w"),
+        "square root turns the 6e-8 rounding of w into ~2e-4 relative error of h - w (seen "
+        "at 3.5e-5 of the range on the seeded rows; an earlier, path-dependent seed hid it)"),
 }
 
 #: the strict flags every generated header must pass
@@ -50,6 +53,11 @@ def example_files() -> list[Path]:
 def file_id(path: Path) -> str:
     base = PACKAGE_EXAMPLES if PACKAGE_EXAMPLES in path.parents else SHARED.parent
     return str(path.relative_to(base))
+
+
+def stable_seed(path: Path) -> int:
+    """A seed per example that does not depend on where the checkout lies."""
+    return zlib.crc32(path.name.encode())
 
 
 @cache
@@ -177,3 +185,19 @@ def driver_source(entries: list[tuple[str, ir.System, bool]], rows: int, real: s
         ]
     out += ['    printf("%g\\n", check);', "    return 0;", "}"]
     return "\n".join(out) + "\n"
+
+
+def binary32(system: ir.System) -> ir.System:
+    """The system with every number rounded to binary32, as the float header holds it: the
+    NumPy evaluation of this is "NumPy float" (parameter rounding is not an error of C)."""
+    def rnd(v: object) -> object:
+        if isinstance(v, float):
+            with np.errstate(over="ignore"):
+                return float(np.float32(v))
+        if isinstance(v, dict):
+            return {k: rnd(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [rnd(x) for x in v]
+        return v
+
+    return from_data(rnd(to_data(system)))
