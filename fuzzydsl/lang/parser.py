@@ -92,6 +92,16 @@ def grammar() -> Lark:
     )
 
 
+@functools.cache
+def row_pieces() -> re.Pattern[str]:
+    """The terminals a ``ROW`` token is made of (CELL, SLASH, BAR, ARROW), as ``fz.lark``
+    defines them, in one pattern whose group names are the terminals: a ROW token, which the
+    grammar has matched whole, is split by the same definitions."""
+    g = grammar()
+    return re.compile("|".join(f"(?P<{n}>{g.get_terminal(n).pattern.to_regexp()})"
+                               for n in ("CELL", "SLASH", "BAR", "ARROW")))
+
+
 def parse_tree(text: str, filename: str = "<string>") -> Tree:
     """The Lark parse tree of ``text`` (syntax errors as :class:`FzError`)."""
     try:

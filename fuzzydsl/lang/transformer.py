@@ -118,6 +118,9 @@ class FzTransformer(Transformer_NonRecursive):
         # closing braces); used by `fuzzydsl fmt` to keep comments in place.
         self.anchors: dict[tuple[Span, str], Span] = {}
         self.uses_at: dict[int, Span] = {}  # id(first variable of a declaration) -> `uses`
+        from fuzzydsl.lang.parser import row_pieces  # the parser imports this module
+
+        self.row_pieces = row_pieces()
 
     # ------------------------------------------------------------ helpers
     def _span(self, meta: Meta | Token) -> Span:
@@ -461,6 +464,31 @@ class FzTransformer(Transformer_NonRecursive):
         toks = tuple(t for t in c if isinstance(t, Token))
         return _Row(toks, weight, self._span(meta))
 
+    def _row_tokens(self, row: Token) -> tuple[Token, ...]:
+        """The CELL, SLASH, BAR and ARROW tokens a ROW token is made of (for the header)."""
+        return tuple(Token(m.lastgroup or "", m.group(), start_pos=row.start_pos + m.start(),
+                           line=row.line, column=row.column + m.start())
+                     for m in self.row_pieces.finditer(row))
+
+    def _fast_row(self, row: _Row) -> tables.RawRow:
+        """The row of one ROW token: well formed by the grammar (cells between bars, one
+        arrow), so its pieces are only located, not checked again."""
+        tok = row.tokens[0]
+        file, line, col = self.filename, tok.line, tok.column
+        sides: tuple[list[tables.RawCell | None], list[tables.RawCell | None]] = ([], [])
+        side = sides[0]
+        for m in self.row_pieces.finditer(tok):
+            kind = m.lastgroup
+            if kind == "CELL":
+                side.append(tables.RawCell(tuple(m.group().split()),
+                                           Span(file, line, col + m.start())))
+            elif kind == "SLASH":
+                side.append(None)
+            elif kind == "ARROW":
+                side = sides[1]
+        weight = 1.0 if row.weight is None else row.weight.value
+        return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, row.span)
+
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
         rows = [r for r in c if isinstance(r, _Row)]
@@ -508,6 +536,8 @@ class FzTransformer(Transformer_NonRecursive):
         return halves
 
     def _table_header(self, row: _Row) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        if len(row.tokens) == 1 and row.tokens[0].type == "ROW":
+            row = _Row(self._row_tokens(row.tokens[0]), row.weight, row.span)
         if row.weight is not None:
             raise FzError("each header column must be a single name", row.weight.span)
         names: list[tuple[str, ...]] = []
@@ -523,6 +553,8 @@ class FzTransformer(Transformer_NonRecursive):
 
     def _table_row(self, row: _Row) -> tables.RawRow:
         toks = row.tokens
+        if len(toks) == 1 and toks[0].type == "ROW":
+            return self._fast_row(row)
         if row.weight is not None and toks and toks[-1].type == "BAR":
             toks = toks[:-1]  # `... | with 0.5` is accepted too
         halves = self._halves(_Row(toks, row.weight, row.span), "a table row")
