@@ -7,6 +7,7 @@ Whatever the input, :func:`parse` returns a :class:`~fuzzydsl.ir.nodes.System` o
 from __future__ import annotations
 
 import functools
+import gc
 import re
 from collections.abc import Iterator
 
@@ -139,6 +140,18 @@ def parse_source(
         column = pos - (text.rfind("\n", 0, pos) + 1) + 1
         raise FzError(f"invalid character U+{ord(bad.group()):04X} in source",
                       Span(filename, line, column))
+    # A big file makes hundreds of thousands of small objects that all live on: the cyclic
+    # collector would walk them again and again (up to half the reading time) for nothing.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _parse_source(text, filename, validate)
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _parse_source(text: str, filename: str, validate: bool) -> tuple[ir.System, Anchors]:
     tree = parse_tree(text, filename)
     check_depth(tree, filename)
     transformer = FzTransformer(filename, text)

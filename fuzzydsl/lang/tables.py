@@ -28,10 +28,15 @@ class RawCell:
     span: Span
 
 
+Cell = RawCell | ir.Cell
+"""A cell of a raw row: as written, or already read (a one-word cell means its term under
+any column)."""
+
+
 @dataclass(frozen=True)
 class RawRow:
-    inputs: tuple[RawCell | None, ...]
-    outputs: tuple[RawCell | None, ...]
+    inputs: tuple[Cell | None, ...]
+    outputs: tuple[Cell | None, ...]
     weight: float
     span: Span
 
@@ -46,9 +51,9 @@ class RawTable:
     span: Span
 
 
-def _resolve_cell(cell: RawCell | None, header: str, variables: frozenset[str]) -> ir.Cell | None:
-    if cell is None:
-        return None
+def _resolve_cell(cell: Cell | None, header: str, variables: frozenset[str]) -> ir.Cell | None:
+    if cell is None or isinstance(cell, ir.Cell):
+        return cell
     words = cell.words
     first = words[0]
     names_variable = len(words) >= 2 and first not in HEDGES and (
@@ -66,7 +71,7 @@ def resolve(table: RawTable, variables: frozenset[str]) -> ir.RuleTable:
     cell is a single word or starts with a hedge; under a variable column only a declared
     variable name is read that way (so ``very N`` stays a hedge).
     """
-    def cells(raw: tuple[RawCell | None, ...], headers: tuple[str, ...]
+    def cells(raw: tuple[Cell | None, ...], headers: tuple[str, ...]
               ) -> tuple[ir.Cell | None, ...]:
         padded = _pad(headers, raw)
         return tuple(_resolve_cell(c, h, variables) for c, h in zip(raw, padded, strict=False))

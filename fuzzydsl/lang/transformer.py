@@ -77,6 +77,9 @@ class _Row:
     span: Span
 
 
+_GAP = " \t\f\r"  # the blanks a ROWS token may hold around its lines (as in fz.lark)
+
+
 def _un(x: Any) -> Any:
     return x.expr if isinstance(x, _Paren) else x
 
@@ -464,6 +467,22 @@ class FzTransformer(Transformer_NonRecursive):
         toks = tuple(t for t in c if isinstance(t, Token))
         return _Row(toks, weight, self._span(meta))
 
+    def _lines(self, row: _Row) -> list[_Row]:
+        """The lines of a ROWS token, each a row of one ROW token (``with`` weights the last)."""
+        tok = row.tokens[0]
+        out: list[_Row] = []
+        pos = tok.start_pos or 0
+        for k, text in enumerate(tok.split("\n")):
+            body = text.lstrip(_GAP)
+            lead = len(text) - len(body)
+            line, column = tok.line + k, (tok.column if k == 0 else 1) + lead
+            out.append(_Row((Token("ROW", body.rstrip(_GAP), start_pos=pos + lead, line=line,
+                                   column=column),),
+                            None, Span(self.filename, line, column)))
+            pos += len(text) + 1
+        out[-1] = _Row(out[-1].tokens, row.weight, out[-1].span)
+        return out
+
     def _row_tokens(self, row: Token) -> tuple[Token, ...]:
         """The CELL, SLASH, BAR and ARROW tokens a ROW token is made of (for the header)."""
         return tuple(Token(m.lastgroup or "", m.group(), start_pos=row.start_pos + m.start(),
@@ -475,13 +494,16 @@ class FzTransformer(Transformer_NonRecursive):
         arrow), so its pieces are only located, not checked again."""
         tok = row.tokens[0]
         file, line, col = self.filename, tok.line, tok.column
-        sides: tuple[list[tables.RawCell | None], list[tables.RawCell | None]] = ([], [])
+        sides: tuple[list[tables.Cell | None], list[tables.Cell | None]] = ([], [])
         side = sides[0]
         for m in self.row_pieces.finditer(tok):
             kind = m.lastgroup
             if kind == "CELL":
-                side.append(tables.RawCell(tuple(m.group().split()),
-                                           Span(file, line, col + m.start())))
+                words = m.group().split()
+                span = Span(file, line, col + m.start())
+                # a one-word cell is its term whatever the columns turn out to be
+                side.append(ir.Cell(words[0], (), None, span) if len(words) == 1 else
+                            tables.RawCell(tuple(words), span))
             elif kind == "SLASH":
                 side.append(None)
             elif kind == "ARROW":
@@ -491,7 +513,8 @@ class FzTransformer(Transformer_NonRecursive):
 
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
-        rows = [r for r in c if isinstance(r, _Row)]
+        rows = [line for r in c if isinstance(r, _Row)
+                for line in (self._lines(r) if r.tokens[0].type == "ROWS" else (r,))]
         raw = tables.RawTable((), (), (), self._body_start(meta) or span)
         if rows:
             try:

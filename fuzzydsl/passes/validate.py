@@ -33,7 +33,6 @@ from fuzzydsl.ir.names import (
     is_identifier,
 )
 from fuzzydsl.messages import PROPOSITION_FORM, TABLE_MESSAGES
-from fuzzydsl.passes.tables import row_rule
 from fuzzydsl.passes.validate_terms import check_term
 
 # Words the .fz grammar reads as keywords right after a term name, so a term so named could
@@ -331,10 +330,56 @@ class _Checker:
             good.append(row)
         bad_columns = frozenset(h for h in (*t.inputs, *t.outputs) if h not in self.variables)
         label = f"rule block '{b.name}'" if b.name else "rule block"
+        # The checks of self.rule on the rule each row stands for (row_rule), read from the
+        # cells: a proposition found sound once (same variable, term, hedges and side) is not
+        # checked again, which keeps a big table linear in its cells.
+        sound: set[tuple[str, str | None, tuple[str, ...], bool]] = set()
         for row in good:
-            rule = row_rule(t, row)
-            if rule is not None:  # the same checks as a rule written out
-                self.rule(rule, b, label, origin="table row", skip=bad_columns)
+            self.table_row(t, row, b, label, bad_columns, sound)
+
+    def table_row(self, t: ir.RuleTable, row: ir.TableRow, b: ir.RuleBlock, label: str,
+                  skip: frozenset[str],
+                  sound: set[tuple[str, str | None, tuple[str, ...], bool]]) -> None:
+        """What :meth:`rule` reports on ``row_rule(t, row)``, in the same order."""
+        origin = "table row"
+        if math.isnan(row.weight) or not 0.0 <= row.weight <= 1.0:
+            self.report(f"{origin} weight must be in [0, 1], got {row.weight!r}", row.span)
+        n_in = 0
+        for header, cell in zip(t.inputs, row.inputs, strict=False):
+            if cell is not None:
+                n_in += 1
+                self.cell(cell, header, False, skip, sound)
+        if n_in > 1 and b.conjunction is None:
+            self.report(f"{origin} joins inputs with 'and' but {label} sets no conjunction",
+                        row.span, "add e.g. 'and minimum' to the block (it has no default)")
+        needs_implication = False
+        for header, cell in zip(t.outputs, row.outputs, strict=False):
+            if cell is None:
+                continue
+            out = self.cell(cell, header, True, skip, sound)
+            if isinstance(out, ir.OutputVariable) and out.defuzzifier is not None:
+                needs_implication |= out.defuzzifier.kind in INTEGRAL_DEFUZZIFIERS
+        if needs_implication and b.implication is None:
+            self.report(f"{origin} concludes on an integral-defuzzified output but {label} sets "
+                        "no implication", row.span,
+                        "add e.g. 'implication minimum' to the block (it has no default)")
+
+    def cell(self, cell: ir.Cell, header: str, consequent: bool, skip: frozenset[str],
+             sound: set[tuple[str, str | None, tuple[str, ...], bool]]
+             ) -> ir.InputVariable | ir.OutputVariable | None:
+        """:meth:`proposition` on a cell's proposition, unless one like it was found sound."""
+        variable = cell.variable or header
+        if variable in skip:
+            return None
+        key = (variable, cell.term, cell.hedges, consequent)
+        if key in sound:
+            return self.variables.get(variable)
+        before = len(self.errors)
+        var = self.proposition(ir.Proposition(variable, cell.term, cell.hedges, cell.span),
+                               consequent)
+        if len(self.errors) == before:
+            sound.add(key)
+        return var
 
     # ------------------------------------------------------------ declarations
     def property(self, p: ir.Property) -> None:
