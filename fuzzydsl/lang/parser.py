@@ -94,13 +94,15 @@ def grammar() -> Lark:
 
 
 @functools.cache
-def row_pieces() -> re.Pattern[str]:
-    """The terminals a ``ROW`` token is made of (CELL, SLASH, BAR, ARROW), as ``fz.lark``
-    defines them, in one pattern whose group names are the terminals: a ROW token, which the
-    grammar has matched whole, is split by the same definitions."""
+def row_pieces(bars: bool = False) -> re.Pattern[str]:
+    """The terminals a line of a ``ROWS`` token is made of, as ``fz.lark`` defines them, in one
+    pattern whose group names are the terminals: a line the grammar has matched whole is
+    split by the same definitions. BAR only with ``bars``: a well-formed row needs only its
+    cells and its arrow read (the bars between them are stepped over)."""
     g = grammar()
+    names = ("CELL", "SLASH", "BAR", "ARROW") if bars else ("CELL", "SLASH", "ARROW")
     return re.compile("|".join(f"(?P<{n}>{g.get_terminal(n).pattern.to_regexp()})"
-                               for n in ("CELL", "SLASH", "BAR", "ARROW")))
+                               for n in names))
 
 
 def parse_tree(text: str, filename: str = "<string>") -> Tree:

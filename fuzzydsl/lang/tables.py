@@ -47,7 +47,7 @@ class RawTable:
 
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
-    rows: tuple[RawRow, ...]
+    rows: tuple[RawRow | ir.TableRow, ...]  # a row of one-word cells is read already
     span: Span
 
 
@@ -77,6 +77,7 @@ def resolve(table: RawTable, variables: frozenset[str]) -> ir.RuleTable:
         return tuple(_resolve_cell(c, h, variables) for c, h in zip(raw, padded, strict=False))
 
     rows = tuple(
+        r if isinstance(r, ir.TableRow) else
         ir.TableRow(cells(r.inputs, table.inputs), cells(r.outputs, table.outputs), r.weight,
                     r.span)
         for r in table.rows

@@ -485,31 +485,41 @@ class FzTransformer(Transformer_NonRecursive):
 
     def _row_tokens(self, row: Token) -> tuple[Token, ...]:
         """The CELL, SLASH, BAR and ARROW tokens a ROW token is made of (for the header)."""
+        from fuzzydsl.lang.parser import row_pieces  # the parser imports this module
+
         return tuple(Token(m.lastgroup or "", m.group(), start_pos=row.start_pos + m.start(),
                            line=row.line, column=row.column + m.start())
-                     for m in self.row_pieces.finditer(row))
+                     for m in row_pieces(bars=True).finditer(row))
 
-    def _fast_row(self, row: _Row) -> tables.RawRow:
+    def _fast_row(self, row: _Row) -> tables.RawRow | ir.TableRow:
         """The row of one ROW token: well formed by the grammar (cells between bars, one
         arrow), so its pieces are only located, not checked again."""
         tok = row.tokens[0]
         file, line, col = self.filename, tok.line, tok.column
         sides: tuple[list[tables.Cell | None], list[tables.Cell | None]] = ([], [])
         side = sides[0]
-        for m in self.row_pieces.finditer(tok):
+        raw = False
+        cell, span_of, raw_cell = ir.Cell, Span, tables.RawCell
+        for m in self.row_pieces.finditer(tok):  # bars are only stepped over
             kind = m.lastgroup
             if kind == "CELL":
                 words = m.group().split()
-                span = Span(file, line, col + m.start())
+                span = span_of(file, line, col + m.start())
                 # a one-word cell is its term whatever the columns turn out to be
-                side.append(ir.Cell(words[0], (), None, span) if len(words) == 1 else
-                            tables.RawCell(tuple(words), span))
+                if len(words) == 1:
+                    side.append(cell(words[0], (), None, span))
+                else:
+                    side.append(raw_cell(tuple(words), span))
+                    raw = True
             elif kind == "SLASH":
                 side.append(None)
-            elif kind == "ARROW":
+            else:
                 side = sides[1]
         weight = 1.0 if row.weight is None else row.weight.value
-        return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, row.span)
+        if raw:
+            return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, row.span)
+        return ir.TableRow(tuple(sides[0]), tuple(sides[1]), weight,  # type: ignore[arg-type]
+                           row.span)
 
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
@@ -574,7 +584,7 @@ class FzTransformer(Transformer_NonRecursive):
             names.append(tuple(cols))
         return names[0], names[1]
 
-    def _table_row(self, row: _Row) -> tables.RawRow:
+    def _table_row(self, row: _Row) -> tables.RawRow | ir.TableRow:
         toks = row.tokens
         if len(toks) == 1 and toks[0].type == "ROW":
             return self._fast_row(row)

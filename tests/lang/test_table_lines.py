@@ -37,9 +37,12 @@ def test_well_formed_lines_locate_every_cell_and_weight_the_right_row() -> None:
     assert t.inputs == ("a", "b") and t.outputs == ("y",)
     assert [r.weight for r in t.rows] == [1.0, 0.5, 1.0]
     assert t.rows[0].span == Span("t.fz", 9, 7)
-    assert t.rows[0].inputs[1] == ir.Cell("hi", (), None, Span("t.fz", 9, 12))
+    # (spans are not part of the IR's ==: compared apart)
+    assert t.rows[0].inputs[1] == ir.Cell("hi", (), None)
+    assert t.rows[0].inputs[1].span == Span("t.fz", 9, 12)
     assert t.rows[1].inputs[1] is None
-    assert t.rows[1].outputs[0] == ir.Cell("hi", ("very",), None, Span("t.fz", 10, 16))
+    assert t.rows[1].outputs[0] == ir.Cell("hi", ("very",), None)
+    assert t.rows[1].outputs[0].span == Span("t.fz", 10, 13)
     assert t.rows[1].span == Span("t.fz", 10, 2)
     assert t.rows[2].outputs[0].span == Span("t.fz", 11, 14)
 
