@@ -11,6 +11,7 @@ import importlib
 from typing import Any
 
 from fuzzydsl.errors import FzError
+from fuzzydsl.gc_pause import gc_paused
 from fuzzydsl.ir import nodes as ir
 
 TARGETS: tuple[str, ...] = ("numpy", "c")
@@ -25,7 +26,8 @@ def compile(system: ir.System, target: str = "numpy", **options: Any) -> Any:  #
                           f"{', '.join(unknown)})")
         from fuzzydsl.backends.numpy import compile as _numpy
 
-        return _numpy(system, **options)
+        with gc_paused():  # a big rule base is many small objects that all live on
+            return _numpy(system, **options)
     if target == "c":
         module = importlib.import_module("fuzzydsl.backends.c")
         return module.compile(system, **options)

@@ -7,7 +7,6 @@ Whatever the input, :func:`parse` returns a :class:`~fuzzydsl.ir.nodes.System` o
 from __future__ import annotations
 
 import functools
-import gc
 import re
 from collections.abc import Iterator
 
@@ -16,6 +15,7 @@ from lark.exceptions import LarkError, UnexpectedInput, VisitError
 from lark.lark import PostLex
 
 from fuzzydsl.errors import FzError, FzErrors, Span
+from fuzzydsl.gc_pause import gc_paused
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.lang.printer import Anchors
 from fuzzydsl.lang.syntax_errors import source_context, syntax_error
@@ -142,15 +142,8 @@ def parse_source(
         column = pos - (text.rfind("\n", 0, pos) + 1) + 1
         raise FzError(f"invalid character U+{ord(bad.group()):04X} in source",
                       Span(filename, line, column))
-    # A big file makes hundreds of thousands of small objects that all live on: the cyclic
-    # collector would walk them again and again (up to half the reading time) for nothing.
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    with gc_paused():  # a big file is many small objects that all live on
         return _parse_source(text, filename, validate)
-    finally:
-        if collecting:
-            gc.enable()
 
 
 def _parse_source(text: str, filename: str, validate: bool) -> tuple[ir.System, Anchors]:
