@@ -80,6 +80,10 @@ class _Row:
 _GAP = " \t\f\r"  # the blanks a ROWS token may hold around its lines (as in fz.lark)
 
 
+_Line = tuple[str, int, int, int, "_Setting | None"]
+"""One line of a ROWS token: its text, line, column, offset in the file, and ``with``."""
+
+
 def _un(x: Any) -> Any:
     return x.expr if isinstance(x, _Paren) else x
 
@@ -467,21 +471,29 @@ class FzTransformer(Transformer_NonRecursive):
         toks = tuple(t for t in c if isinstance(t, Token))
         return _Row(toks, weight, self._span(meta))
 
-    def _lines(self, row: _Row) -> list[_Row]:
-        """The lines of a ROWS token, each a row of one ROW token (``with`` weights the last)."""
+    def _lines(self, row: _Row) -> list[_Line]:
+        """The lines of a ROWS token (``with`` weights the last)."""
         tok = row.tokens[0]
-        out: list[_Row] = []
+        out: list[_Line] = []
         pos = tok.start_pos or 0
-        for k, text in enumerate(tok.split("\n")):
+        line = tok.line or 0
+        column = tok.column or 1
+        for text in tok.split("\n"):
             body = text.lstrip(_GAP)
             lead = len(text) - len(body)
-            line, column = tok.line + k, (tok.column if k == 0 else 1) + lead
-            out.append(_Row((Token("ROW", body.rstrip(_GAP), start_pos=pos + lead, line=line,
-                                   column=column),),
-                            None, Span(self.filename, line, column)))
+            out.append((body.rstrip(_GAP), line, column + lead, pos + lead, None))
             pos += len(text) + 1
-        out[-1] = _Row(out[-1].tokens, row.weight, out[-1].span)
+            line += 1
+            column = 1
+        last = out[-1]
+        out[-1] = (*last[:4], row.weight)
         return out
+
+    def _line_row(self, line: _Line) -> _Row:
+        """A line of a ROWS token as a row of one ROW token."""
+        text, number, column, pos, weight = line
+        return _Row((Token("ROW", text, start_pos=pos, line=number, column=column),), weight,
+                    Span(self.filename, number, column))
 
     def _row_tokens(self, row: Token) -> tuple[Token, ...]:
         """The CELL, SLASH, BAR and ARROW tokens a ROW token is made of (for the header)."""
@@ -491,11 +503,11 @@ class FzTransformer(Transformer_NonRecursive):
                            line=row.line, column=row.column + m.start())
                      for m in row_pieces(bars=True).finditer(row))
 
-    def _fast_row(self, row: _Row) -> tables.RawRow | ir.TableRow:
-        """The row of one ROW token: well formed by the grammar (cells between bars, one
-        arrow), so its pieces are only located, not checked again."""
-        tok = row.tokens[0]
-        file, line, col = self.filename, tok.line, tok.column
+    def _fast_row(self, row: _Line) -> tables.RawRow | ir.TableRow:
+        """The row of a line of a ROWS token: well formed by the grammar (cells between bars,
+        one arrow), so its pieces are only located, not checked again."""
+        tok, line, col, _, weight_setting = row
+        file = self.filename
         sides: tuple[list[tables.Cell | None], list[tables.Cell | None]] = ([], [])
         side = sides[0]
         raw = False
@@ -515,23 +527,26 @@ class FzTransformer(Transformer_NonRecursive):
                 side.append(None)
             else:
                 side = sides[1]
-        weight = 1.0 if row.weight is None else row.weight.value
+        weight = 1.0 if weight_setting is None else weight_setting.value
+        span = span_of(file, line, col)
         if raw:
-            return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, row.span)
+            return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, span)
         return ir.TableRow(tuple(sides[0]), tuple(sides[1]), weight,  # type: ignore[arg-type]
-                           row.span)
+                           span)
 
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
-        rows = [line for r in c if isinstance(r, _Row)
-                for line in (self._lines(r) if r.tokens[0].type == "ROWS" else (r,))]
+        rows: list[_Row | _Line] = [
+            line for r in c if isinstance(r, _Row)
+            for line in (self._lines(r) if r.tokens[0].type == "ROWS" else (r,))]
         raw = tables.RawTable((), (), (), self._body_start(meta) or span)
         if rows:
+            head = rows[0] if isinstance(rows[0], _Row) else self._line_row(rows[0])
             try:
-                inputs, outputs = self._table_header(rows[0])
+                inputs, outputs = self._table_header(head)
                 raw = tables.RawTable(inputs, outputs,
                                       tuple(self._table_row(r) for r in rows[1:]),
-                                      rows[0].span)
+                                      head.span)
             except FzError as err:
                 self.problems.append(err)
         self.anchors[(raw.span, "table")] = span
@@ -584,10 +599,10 @@ class FzTransformer(Transformer_NonRecursive):
             names.append(tuple(cols))
         return names[0], names[1]
 
-    def _table_row(self, row: _Row) -> tables.RawRow | ir.TableRow:
-        toks = row.tokens
-        if len(toks) == 1 and toks[0].type == "ROW":
+    def _table_row(self, row: _Row | _Line) -> tables.RawRow | ir.TableRow:
+        if isinstance(row, tuple):
             return self._fast_row(row)
+        toks = row.tokens
         if row.weight is not None and toks and toks[-1].type == "BAR":
             toks = toks[:-1]  # `... | with 0.5` is accepted too
         halves = self._halves(_Row(toks, row.weight, row.span), "a table row")

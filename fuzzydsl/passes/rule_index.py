@@ -200,6 +200,7 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]],
     out, as are disabled rules and consequents on disabled outputs. With ``one_slot`` every
     rule goes to one slot, whatever it concludes (the maximum of the rules' degrees)."""
     enabled_in = {v.name: v.enabled for v in system.inputs}
+    all_enabled = all(enabled_in.values())  # then no rule's inputs need looking at
     outs = {o.name: (i, o) for i, o in enumerate(system.outputs)}
     leaf_index: dict[Prop, int] = {}
     leaves: list[tuple[str, str, tuple[str, ...]]] = []
@@ -210,7 +211,7 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]],
     for b, rules in blocks:
         impl = b.implication or ""
         for props, cons, weight, enabled in rules:
-            if not enabled or not all(enabled_in[v] for v, _, _ in props):
+            if not enabled or not (all_enabled or all(enabled_in[v] for v, _, _ in props)):
                 continue
             entries = [] if not one_slot else [(0, weight)]
             for var, term, _ in (cons if not one_slot else ()):
