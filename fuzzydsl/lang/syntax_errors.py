@@ -243,6 +243,7 @@ _TERMINAL_WORDS = {
     "BOOL": "true or false",
     "COMPARISON": "a comparison (<, <=, ==, !=, >=, >)",
     "TABLE_BODY": "table rows",
+    "ROWS": "cell",  # well-formed table lines read whole begin with a cell, as CELL says
     "$END": "the end of the file",
 }
 
@@ -272,8 +273,8 @@ _LEXEME = re.compile(r'"[^"\n]*"?|[A-Za-z_][A-Za-z0-9_]*|[0-9][A-Za-z0-9_.]*|=>|
 
 def _lexeme(text: str, tok: Token) -> str:
     """What the reader sees at the token: the root lexer's fallback may hand over a long
-    ``TABLE_BODY`` match, of which only the first word is the culprit."""
-    if tok.type != "TABLE_BODY":
+    ``TABLE_BODY`` or ``ROWS`` match, of which only the first word is the culprit."""
+    if tok.type not in ("TABLE_BODY", "ROWS"):
         return str(tok)
     pos = tok.start_pos or 0
     while pos < len(text) and text[pos].isspace():

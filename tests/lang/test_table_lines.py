@@ -63,3 +63,12 @@ def test_a_bad_line_among_good_ones_is_reported_at_its_place() -> None:
     with pytest.raises(FzErrors) as err:
         _table("      a | b => y\n      lo | hi => lo\n      hi | mid => lo\n")
     assert "t.fz:10:12" in str(err.value) and "unknown term 'mid'" in str(err.value)
+
+
+def test_syntax_errors_in_a_table_name_cells_not_the_whole_line_terminal() -> None:
+    from fuzzydsl.errors import FzError
+
+    with pytest.raises(FzError) as err:
+        _table("      a | b => y\n      lo | hi => lo\n      = lo\n")
+    assert "t.fz:10:7" in str(err.value)
+    assert err.value.hint == "expected '/', '=>', '|', '}', cell"
