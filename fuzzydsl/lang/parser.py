@@ -15,6 +15,7 @@ from lark.exceptions import LarkError, UnexpectedInput, VisitError
 from lark.lark import PostLex
 
 from fuzzydsl.errors import FzError, FzErrors, Span
+from fuzzydsl.gc_pause import gc_paused
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.lang.printer import Anchors
 from fuzzydsl.lang.syntax_errors import source_context, syntax_error
@@ -92,6 +93,18 @@ def grammar() -> Lark:
     )
 
 
+@functools.cache
+def row_pieces(bars: bool = False) -> re.Pattern[str]:
+    """The terminals a line of a ``ROWS`` token is made of, as ``fz.lark`` defines them, in one
+    pattern whose group names are the terminals: a line the grammar has matched whole is
+    split by the same definitions. BAR only with ``bars``: a well-formed row needs only its
+    cells and its arrow read (the bars between them are stepped over)."""
+    g = grammar()
+    names = ("CELL", "SLASH", "BAR", "ARROW") if bars else ("CELL", "SLASH", "ARROW")
+    return re.compile("|".join(f"(?P<{n}>{g.get_terminal(n).pattern.to_regexp()})"
+                               for n in names))
+
+
 def parse_tree(text: str, filename: str = "<string>") -> Tree:
     """The Lark parse tree of ``text`` (syntax errors as :class:`FzError`)."""
     try:
@@ -129,6 +142,11 @@ def parse_source(
         column = pos - (text.rfind("\n", 0, pos) + 1) + 1
         raise FzError(f"invalid character U+{ord(bad.group()):04X} in source",
                       Span(filename, line, column))
+    with gc_paused():  # a big file is many small objects that all live on
+        return _parse_source(text, filename, validate)
+
+
+def _parse_source(text: str, filename: str, validate: bool) -> tuple[ir.System, Anchors]:
     tree = parse_tree(text, filename)
     check_depth(tree, filename)
     transformer = FzTransformer(filename, text)
