@@ -43,8 +43,8 @@ from fuzzydsl.errors import FzError
 from fuzzydsl.robot.config import RobotConfig
 from fuzzydsl.robot.kinematics import pitch_yaw_roll
 from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
-from fuzzydsl.sim.params import PlantParams, build_params
-from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, TrueState
+from fuzzydsl.sim.params import PlantParams
+from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, TrueState, init_batch
 
 Array = NDArray[np.float64]
 
@@ -52,36 +52,16 @@ Array = NDArray[np.float64]
 class CosseratPlant:
     """A batch of Cosserat-rod robots; see the module docstring."""
 
+    robots: tuple[RobotConfig, ...]
+    params: PlantParams
+
     def __init__(self, robot: RobotConfig | Sequence[RobotConfig], batch: int | None = None,
                  seed: int | None = 0, fast: bool | None = None,
                  stream_keys: Sequence[int] | None = None) -> None:
         del fast  # one kernel serves every batch size
-        if isinstance(robot, RobotConfig):
-            robots = [robot] * (1 if batch is None else int(batch))
-        else:
-            robots = list(robot)
-            if batch is not None and batch != len(robots):
-                raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
-        if not robots:
-            raise ValueError("a plant needs at least one robot")
-        self.robots: tuple[RobotConfig, ...] = tuple(robots)
-        self.batch = len(robots)
-        self.period_s = robots[0].controller.period_s
-        self._noise = None
-        if stream_keys is None:
-            self._rng = np.random.default_rng(seed)
-            self.params: PlantParams = build_params(robots, self._rng)
-        else:  # per-robot streams keyed by (seed, key), as Plant (fuzzydsl.sim.streams)
-            from fuzzydsl.sim import streams
-
-            keys = [int(k) for k in stream_keys]
-            if len(keys) != self.batch:
-                raise ValueError(f"{len(keys)} stream keys for a batch of {self.batch}")
-            self._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
-            self._rng = self._noise.gens[0]
-            self.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
+        init_batch(self, robot, batch, seed, stream_keys)
         self._scalar = None   # read by the shared schedule_tip_load
-        self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(robots)]
+        self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(self.robots)]
         self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
         shapes = {(m.h.size, m.n_tendons) for m in self.models}

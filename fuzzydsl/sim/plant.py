@@ -172,9 +172,43 @@ class TrueState(_Lazy):
         return theta_phi_from_bend(self.bend)[1]
 
 
+def init_batch(plant: Any, robot: RobotConfig | Sequence[RobotConfig], batch: int | None,
+               seed: int | None, stream_keys: Sequence[int] | None) -> None:
+    """Set-up shared by :class:`Plant` and the Cosserat plant: the robot list (one config
+    repeated ``batch`` times, or one per robot), ``batch``, ``period_s``, the random streams
+    (one generator, or per-robot streams keyed by ``(seed, key)``) and ``params``."""
+    if isinstance(robot, RobotConfig):
+        robots = [robot] * (1 if batch is None else int(batch))
+    else:
+        robots = list(robot)
+        if batch is not None and batch != len(robots):
+            raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
+    if not robots:
+        raise ValueError("a plant needs at least one robot")
+    plant.robots = tuple(robots)
+    plant.batch = len(robots)
+    plant.period_s = robots[0].controller.period_s
+    plant._noise = None
+    if stream_keys is None:
+        plant._rng = np.random.default_rng(seed)
+        plant.params = build_params(robots, plant._rng)
+    else:  # per-robot streams keyed by (seed, key): see fuzzydsl.sim.streams
+        from fuzzydsl.sim import streams
+
+        keys = [int(k) for k in stream_keys]
+        if len(keys) != plant.batch:
+            raise ValueError(f"{len(keys)} stream keys for a batch of {plant.batch}")
+        plant._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
+        plant._rng = plant._noise.gens[0]
+        plant.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
+
+
 class Plant:
     """A batch of simulated robots; see the module docstring. A robot with
     ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+
+    robots: tuple[RobotConfig, ...]
+    params: PlantParams
 
     def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
                 **kwargs: Any) -> Any:
@@ -193,30 +227,7 @@ class Plant:
         fast: bool | None = None,
         stream_keys: Sequence[int] | None = None,
     ) -> None:
-        if isinstance(robot, RobotConfig):
-            robots = [robot] * (1 if batch is None else int(batch))
-        else:
-            robots = list(robot)
-            if batch is not None and batch != len(robots):
-                raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
-        if not robots:
-            raise ValueError("a plant needs at least one robot")
-        self.robots: tuple[RobotConfig, ...] = tuple(robots)
-        self.batch = len(robots)
-        self.period_s = robots[0].controller.period_s
-        self._noise = None
-        if stream_keys is None:
-            self._rng = np.random.default_rng(seed)
-            self.params: PlantParams = build_params(robots, self._rng)
-        else:  # per-robot streams keyed by (seed, key): see fuzzydsl.sim.streams
-            from fuzzydsl.sim import streams
-
-            keys = [int(k) for k in stream_keys]
-            if len(keys) != self.batch:
-                raise ValueError(f"{len(keys)} stream keys for a batch of {self.batch}")
-            self._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
-            self._rng = self._noise.gens[0]
-            self.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
+        init_batch(self, robot, batch, seed, stream_keys)
         self._scalar = None
         if fast is not False and self.batch == 1:
             from fuzzydsl.sim.scalar import ScalarKernel
