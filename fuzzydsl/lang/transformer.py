@@ -305,12 +305,16 @@ class FzTransformer(Transformer_NonRecursive):
         terms = tuple(x for x in items if isinstance(x, ir.Term))
         return names, lo_hi, uses, items, s, terms
 
-    def input(self, meta: Meta, c: list[Any]) -> list[ir.InputVariable]:
-        names, (lo, hi), uses, _, s, terms = self._declared(meta, c, "input")
+    def _variables(self, meta: Meta, c: list[Any], word: str, cls: type[Any],
+                   own: dict[str, Any]) -> list[Any]:
+        """The variables of one ``input``/``output`` declaration: ``own`` maps the
+        keyword arguments only ``cls`` has to their setting names and defaults."""
+        names, (lo, hi), uses, _, s, terms = self._declared(meta, c, word)
         group = tuple(n for n, _ in names) if len(names) > 1 else ()
         out = [
-            ir.InputVariable(
+            cls(
                 name, lo, hi, terms,
+                **{k: s.get(k, default) for k, default in own.items()},
                 lock_range=s.get("lock_range", False),
                 enabled=s.get("enabled", True),
                 description=s.get("description", ""),
@@ -324,28 +328,13 @@ class FzTransformer(Transformer_NonRecursive):
             self.uses_at[id(out[0])] = uses.span
         return out
 
+    def input(self, meta: Meta, c: list[Any]) -> list[ir.InputVariable]:
+        return self._variables(meta, c, "input", ir.InputVariable, {})
+
     def output(self, meta: Meta, c: list[Any]) -> list[ir.OutputVariable]:
-        names, (lo, hi), uses, _, s, terms = self._declared(meta, c, "output")
-        group = tuple(n for n, _ in names) if len(names) > 1 else ()
-        out = [
-            ir.OutputVariable(
-                name, lo, hi, terms,
-                defuzzifier=s.get("defuzzifier"),
-                aggregation=s.get("aggregation"),
-                default=s.get("default", math.nan),
-                lock_previous=s.get("lock_previous", False),
-                lock_range=s.get("lock_range", False),
-                enabled=s.get("enabled", True),
-                description=s.get("description", ""),
-                uses=uses.names if uses else (),
-                declared_with=group,
-                span=span,
-            )
-            for name, span in names
-        ]
-        if uses:
-            self.uses_at[id(out[0])] = uses.span
-        return out
+        return self._variables(meta, c, "output", ir.OutputVariable, {
+            "defuzzifier": None, "aggregation": None, "default": math.nan,
+            "lock_previous": False})
 
     def _with_term_sets(self, variables: list[Any], sets: list[ir.TermSet]) -> list[Any]:
         """Each variable with the terms of the sets it uses first (unknown sets reported)."""
