@@ -262,6 +262,19 @@ def result_json(res: RunResult, robot: RobotConfig, overrides: list[str], seed: 
 HELP = "follow a path with the FLC or the PCC baseline (Section IV.A-B, Figs. 11-12)"
 
 
+def add_run_arguments(parser: Any) -> None:
+    """Options of how the controller runs (``--backend``, ``--rules``, ``--lead-in``,
+    ``--settle``), shared by the experiments that follow a path."""
+    parser.add_argument("--backend", default="numpy", choices=("numpy", "c"),
+                        help="how the FLC's fuzzy system runs (default numpy)")
+    parser.add_argument("--rules", default=str(DEFAULT_RULES), metavar="FILE.fz",
+                        help="the controller's rules (default rules/cr3/flc.fz)")
+    parser.add_argument("--lead-in", type=float, default=10.0, metavar="S",
+                        help="seconds to move from the straight pose to the path (default 10)")
+    parser.add_argument("--settle", type=float, default=5.0, metavar="S",
+                        help="seconds to hold the path's first point (default 5)")
+
+
 def add_arguments(parser: Any) -> None:
     """Options of ``fuzzydsl experiment path-following`` (the common ones are added already)."""
     parser.add_argument("--path", default="circle", metavar="circle|dual-loop|FILE.csv",
@@ -272,14 +285,7 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument("--disturbance", metavar="MASS@T:D",
                         help="hang a mass at the tip from path time T for D seconds, "
                              "e.g. 100g@20:10")
-    parser.add_argument("--backend", default="numpy", choices=("numpy", "c"),
-                        help="how the FLC's fuzzy system runs (default numpy)")
-    parser.add_argument("--rules", default=str(DEFAULT_RULES), metavar="FILE.fz",
-                        help="the controller's rules (default rules/cr3/flc.fz)")
-    parser.add_argument("--lead-in", type=float, default=10.0, metavar="S",
-                        help="seconds to move from the straight pose to the path (default 10)")
-    parser.add_argument("--settle", type=float, default=5.0, metavar="S",
-                        help="seconds to hold the path's first point (default 5)")
+    add_run_arguments(parser)
 
 
 def run(args: Any) -> int:

@@ -242,8 +242,7 @@ def _bar(robots: int, path: TipPath, robot: RobotConfig, lead_in_s: float, settl
 # ----------------------------------------------------------------- command line
 def add_arguments(parser: Any) -> None:
     """Options of ``fuzzydsl experiment robustness`` (the common ones are added already)."""
-    from fuzzydsl.control.flc import DEFAULT_RULES
-    from fuzzydsl.experiments.path_following import CONTROLLERS
+    from fuzzydsl.experiments.path_following import CONTROLLERS, add_run_arguments
 
     parser.add_argument("--robots", type=int, default=64, metavar="N",
                         help="number of sampled plants (default 64)")
@@ -262,14 +261,7 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument("--fail-rmse", type=float, metavar="MM",
                         help="RMSE above which a robot fails (default: the YAML's "
                              "robustness.failure_rmse_mm)")
-    parser.add_argument("--backend", default="numpy", choices=("numpy", "c"),
-                        help="how the FLC's fuzzy system runs (default numpy)")
-    parser.add_argument("--rules", default=str(DEFAULT_RULES), metavar="FILE.fz",
-                        help="the controller's rules (default rules/cr3/flc.fz)")
-    parser.add_argument("--lead-in", type=float, default=10.0, metavar="S",
-                        help="seconds to move from the straight pose to the path (default 10)")
-    parser.add_argument("--settle", type=float, default=5.0, metavar="S",
-                        help="seconds to hold the path's first point (default 5)")
+    add_run_arguments(parser)
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr")
 
