@@ -20,7 +20,8 @@ from fuzzydsl.sim import Plant
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _commands(robot, n: int) -> np.ndarray:
+def commands(robot, n: int) -> np.ndarray:
+    """``n`` periods of a slowly moving motor command (also driven by bench_robustness)."""
     t = np.arange(n) * robot.controller.period_s
     v = np.zeros((n, 3, 2))
     v[:, 0, 0] = -2.5 + 0.5 * np.sin(t)
@@ -53,7 +54,7 @@ def main() -> None:
     args = ap.parse_args()
     robot = load_robot(args.robot, ["plant.model=pcc"])
     mass = robot.plant.tip_load.disturbance_mass_kg
-    cmd = _commands(robot, 2000)
+    cmd = commands(robot, 2000)
 
     rows = []
     single = Plant(robot, seed=0)

@@ -20,27 +20,15 @@ import os
 import time
 from pathlib import Path
 
-import numpy as np
+from bench_plant import commands  # the script's folder is on sys.path
 
 from fuzzydsl.errors import FzError
 from fuzzydsl.experiments.batch_run import Study, make_plant, robot_config, robot_values
 from fuzzydsl.experiments.paths import TipPath, dual_loop
 from fuzzydsl.experiments.robustness import plant_model, run_robustness
-from fuzzydsl.robot import kinematics as kin
 from fuzzydsl.robot import load_robot
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _commands(robot, n: int) -> np.ndarray:
-    t = np.arange(n) * robot.controller.period_s
-    v = np.zeros((n, 3, 2))
-    v[:, 0, 0] = -2.5 + 0.5 * np.sin(t)
-    v[:, 0, 1] = 1.0 * np.cos(0.7 * t)
-    v[:, 1, 0] = 1.5 * np.sin(0.5 * t)
-    v[:, 1, 1] = -1.0
-    v[:, 2] = -0.5 * v[:, 0]
-    return kin.motor_from_ideal(v, robot)
 
 
 def plant_rate(robot, batch: int, steps: int, scalar: bool = False) -> float:
@@ -54,7 +42,7 @@ def plant_rate(robot, batch: int, steps: int, scalar: bool = False) -> float:
         plant = Plant(configs, seed=0, stream_keys=list(range(batch)))
     else:
         plant = make_plant(configs, 0, list(range(batch)))
-    cmd = _commands(robot, steps)
+    cmd = commands(robot, steps)
     best = float("inf")
     for _ in range(3):
         plant.reset()
