@@ -46,6 +46,17 @@ class _Group:
     dense_slots: Array  # the slot of each segment
 
 
+def _entries(g: _Group, pos: Array) -> tuple[Array, Array | None]:
+    """The entries (rule outputs) of the keys at ``pos`` of ``g.keys``, and, when a key holds
+    more than one entry, which position each entry comes from (``None``: one each)."""
+    start = g.indptr[pos]
+    count = g.indptr[pos + 1] - start
+    if int(count.max()) == 1:
+        return start, None
+    rep = np.repeat(np.arange(len(pos)), count)
+    return start[rep] + np.arange(rep.size) - np.repeat(np.cumsum(count) - count, count), rep
+
+
 class SparseRules:
     """Degrees per (output, implication, term) slot from the input memberships, sparsely."""
 
@@ -119,14 +130,8 @@ class SparseRules:
             return
         pos = pos[hit]
         vals = val[hit]  # type: ignore[index]
-        start = g.indptr[pos]
-        count = g.indptr[pos + 1] - start
-        if int(count.max()) == 1:
-            entries = start
-        else:
-            rep = np.repeat(np.arange(len(pos)), count)
-            entries = start[rep] + np.arange(rep.size) - np.repeat(np.cumsum(count) - count,
-                                                                   count)
+        entries, rep = _entries(g, pos)
+        if rep is not None:
             vals = vals[rep]
         if g.entry_weight is not None:
             vals = g.entry_weight[entries] * vals
@@ -165,14 +170,8 @@ class SparseRules:
         pos, flat = pos[hit], flat[hit]
         rows = flat // width + a
         vals = val.ravel()[flat]  # type: ignore[union-attr]
-        start = g.indptr[pos]
-        count = g.indptr[pos + 1] - start
-        if int(count.max()) == 1:
-            entries = start
-        else:
-            rep = np.repeat(np.arange(len(pos)), count)
-            offset = np.arange(rep.size) - np.repeat(np.cumsum(count) - count, count)
-            entries = start[rep] + offset
+        entries, rep = _entries(g, pos)
+        if rep is not None:
             rows, vals = rows[rep], vals[rep]
         if g.entry_weight is not None:
             vals = g.entry_weight[entries] * vals
