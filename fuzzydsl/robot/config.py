@@ -20,7 +20,7 @@ import yaml
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.robot.rod_config import RodConfig
 from fuzzydsl.robot.sampling import RobustnessConfig, check_keys
-from fuzzydsl.robot.schema import Path, build, dotted, load_yaml_with_spans
+from fuzzydsl.robot.schema import Path, build, dotted, load_yaml_with_spans, read_robot_yaml
 
 N_SECTIONS = 3
 #: ``plant.model`` values.
@@ -289,11 +289,7 @@ def _with_source(robot: RobotConfig, source: str) -> RobotConfig:
 def load_robot(path: str | FsPath, overrides: Sequence[str] = ()) -> RobotConfig:
     """Read, override and validate a robot YAML file."""
     filename = str(path)
-    try:
-        text = FsPath(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FzError(f"robot file not found: {filename}", Span(filename)) from None
-    raw, spans = load_yaml_with_spans(text, filename)
+    raw, spans = read_robot_yaml(path)
     raw = apply_overrides(raw, overrides, spans)
     return robot_from_dict(raw, filename, spans)
 

@@ -14,8 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 from typing import Any
 
-from fuzzydsl.errors import FzError, Span
-from fuzzydsl.robot.schema import build, load_yaml_with_spans
+from fuzzydsl.robot.schema import build, read_robot_yaml
 
 _POS: dict[str, Any] = {"gt": 0.0}
 _NONNEG: dict[str, Any] = {"ge": 0.0}
@@ -134,11 +133,7 @@ def load_rod_robot(path: str | FsPath, overrides: tuple[str, ...] | list[str] = 
     from fuzzydsl.robot.config import apply_overrides, load_robot
 
     filename = str(path)
-    try:
-        text = FsPath(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FzError(f"robot file not found: {filename}", Span(filename)) from None
-    raw, spans = load_yaml_with_spans(text, filename)
+    raw, spans = read_robot_yaml(path)
     if isinstance(raw, dict) and "geometry" in raw:
         return load_robot(path, list(overrides))
     raw = apply_overrides(raw, overrides, spans)

@@ -17,6 +17,7 @@ import dataclasses
 import types
 import typing
 from collections.abc import Mapping
+from pathlib import Path as FsPath
 from typing import Any, TypeVar
 
 import yaml
@@ -51,6 +52,16 @@ def load_yaml_with_spans(text: str, filename: str) -> tuple[Any, dict[Path, Span
     if node is not None:
         _collect_spans(node, (), filename, spans)
     return data, spans
+
+
+def read_robot_yaml(path: str | FsPath) -> tuple[Any, dict[Path, Span]]:
+    """The data and value spans of a robot YAML file; a clear error if there is none."""
+    filename = str(path)
+    try:
+        text = FsPath(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FzError(f"robot file not found: {filename}", Span(filename)) from None
+    return load_yaml_with_spans(text, filename)
 
 
 def _span(node: yaml.Node, filename: str) -> Span:
