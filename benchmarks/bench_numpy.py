@@ -13,24 +13,14 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import fuzzylite as fl
 import numpy as np
+from _timing import best_time
 
 import fuzzydsl
-
-
-def _best(fn: Callable[[], object], repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def _diff(a: np.ndarray, b: np.ndarray) -> float:
@@ -87,10 +77,10 @@ def main() -> None:
 
         t_fl1 = t_us1 = t_flb = t_usb = np.inf
         for _ in range(args.repeats):  # alternate, so load hits both alike
-            t_fl1 = min(t_fl1, _best(fl_rows, 1))
-            t_us1 = min(t_us1, _best(our_rows, 1))
-            t_flb = min(t_flb, _best(fl_batch, 1))
-            t_usb = min(t_usb, _best(our_batch, 1))
+            t_fl1 = min(t_fl1, best_time(fl_rows, 1))
+            t_us1 = min(t_us1, best_time(our_rows, 1))
+            t_flb = min(t_flb, best_time(fl_batch, 1))
+            t_usb = min(t_usb, best_time(our_batch, 1))
         engine.restart()
         d1 = _diff(np.vstack([np.atleast_2d(y) for y in fl_rows()]), np.vstack(our_rows()))
         db = _diff(np.atleast_2d(fl_batch()).reshape(args.batch, -1), our_batch())

@@ -31,6 +31,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from _timing import best_time
 
 import fuzzydsl
 from fuzzydsl.backends.c.render import render_header
@@ -67,15 +68,6 @@ int main(void) {
     return 0;
 }
 """
-
-
-def _best(fn, repeats: int) -> float:  # type: ignore[no-untyped-def]
-    best = math.inf
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def _c_figures(system: fuzzydsl.ir.System, tmp: Path) -> dict[str, float]:
@@ -150,7 +142,7 @@ def main() -> int:
                 ev(X[k % 1000])
                 singles.append(time.perf_counter() - t)
             r["row_ms"] = statistics.median(singles) * 1e3
-            r["k_ms"] = _best(lambda ev=ev, X=X: ev(X), 3) * 1e3
+            r["k_ms"] = best_time(lambda ev=ev, X=X: ev(X), 3) * 1e3
             if fl is not None and n_rules <= args.fl_max_rules:
                 t = time.perf_counter()
                 engine = fl.FllImporter().from_file(str(fll_path))
