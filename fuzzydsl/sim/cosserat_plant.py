@@ -43,24 +43,20 @@ from fuzzydsl.errors import FzError
 from fuzzydsl.robot.config import RobotConfig
 from fuzzydsl.robot.kinematics import pitch_yaw_roll
 from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
-from fuzzydsl.sim.params import PlantParams
-from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, TrueState, init_batch
+from fuzzydsl.sim.plant import NOISE_PER_STEP, Measurement, PlantBase, TrueState, init_batch
 
 Array = NDArray[np.float64]
 
 
-class CosseratPlant:
+class CosseratPlant(PlantBase):
     """A batch of Cosserat-rod robots; see the module docstring."""
-
-    robots: tuple[RobotConfig, ...]
-    params: PlantParams
 
     def __init__(self, robot: RobotConfig | Sequence[RobotConfig], batch: int | None = None,
                  seed: int | None = 0, fast: bool | None = None,
                  stream_keys: Sequence[int] | None = None) -> None:
         del fast  # one kernel serves every batch size
         init_batch(self, robot, batch, seed, stream_keys)
-        self._scalar = None   # read by the shared schedule_tip_load
+        self._scalar = None   # read by PlantBase.schedule_tip_load
         self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(self.robots)]
         self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         self._wrap_steps = [np.zeros(m.h.size) for m in self.models]
@@ -95,29 +91,6 @@ class CosseratPlant:
         self._bvu[:, 2] = 1.0
         self._bx[:, 3:] = self.params.pretension
         self._last_loads: tuple[Array, Array, Array] | None = None
-
-    @property
-    def time(self) -> float:
-        """Time of the last step (0 after ``reset``)."""
-        return self._t
-
-    @property
-    def hole_angles_rad(self) -> Array:
-        """The true (possibly misaligned) hole angles ``(B, 12)``."""
-        return self.params.beta
-
-    def schedule_tip_load(self, events: Sequence[tuple[float, float, float]],
-                          rows: ArrayLike | None = None) -> None:
-        """As :meth:`fuzzydsl.sim.plant.Plant.schedule_tip_load`."""
-        from fuzzydsl.sim.plant import Plant
-
-        Plant.schedule_tip_load(self, events, rows)  # type: ignore[arg-type]
-
-    def tip_mass(self, t: float) -> Array:
-        """Mass (kg) hanging at each robot's tip at time ``t``, ``(B,)``."""
-        ev = self.params.events
-        on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
-        return (ev[:, :, 0] * on).sum(axis=1) + self.params.payload
 
     def reset(self) -> tuple[Measurement, TrueState]:
         """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""

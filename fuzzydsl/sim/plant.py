@@ -203,37 +203,15 @@ def init_batch(plant: Any, robot: RobotConfig | Sequence[RobotConfig], batch: in
         plant.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
 
 
-class Plant:
-    """A batch of simulated robots; see the module docstring. A robot with
-    ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+class PlantBase:
+    """What :class:`Plant` and the Cosserat plant share: the batch set up by
+    :func:`init_batch`, the time, the hole angles and the tip-load schedule."""
 
     robots: tuple[RobotConfig, ...]
     params: PlantParams
-
-    def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
-                **kwargs: Any) -> Any:
-        first = robot if isinstance(robot, RobotConfig) else next(iter(robot), None)
-        if cls is Plant and first is not None and first.plant.model == "cosserat":
-            from fuzzydsl.sim.cosserat_plant import CosseratPlant
-
-            return CosseratPlant(robot, *args, **kwargs)
-        return super().__new__(cls)
-
-    def __init__(
-        self,
-        robot: RobotConfig | Sequence[RobotConfig],
-        batch: int | None = None,
-        seed: int | None = 0,
-        fast: bool | None = None,
-        stream_keys: Sequence[int] | None = None,
-    ) -> None:
-        init_batch(self, robot, batch, seed, stream_keys)
-        self._scalar = None
-        if fast is not False and self.batch == 1:
-            from fuzzydsl.sim.scalar import ScalarKernel
-
-            self._scalar = ScalarKernel(self.params, self._rng)
-        self.reset()
+    batch: int
+    _t: float
+    _scalar: Any
 
     # ----------------------------------------------------------------- state
     @property
@@ -271,6 +249,36 @@ class Plant:
         ev = self.params.events
         on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
         return (ev[:, :, 0] * on).sum(axis=1) + self.params.payload
+
+
+class Plant(PlantBase):
+    """A batch of simulated robots; see the module docstring. A robot with
+    ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+
+    def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
+                **kwargs: Any) -> Any:
+        first = robot if isinstance(robot, RobotConfig) else next(iter(robot), None)
+        if cls is Plant and first is not None and first.plant.model == "cosserat":
+            from fuzzydsl.sim.cosserat_plant import CosseratPlant
+
+            return CosseratPlant(robot, *args, **kwargs)
+        return super().__new__(cls)
+
+    def __init__(
+        self,
+        robot: RobotConfig | Sequence[RobotConfig],
+        batch: int | None = None,
+        seed: int | None = 0,
+        fast: bool | None = None,
+        stream_keys: Sequence[int] | None = None,
+    ) -> None:
+        init_batch(self, robot, batch, seed, stream_keys)
+        self._scalar = None
+        if fast is not False and self.batch == 1:
+            from fuzzydsl.sim.scalar import ScalarKernel
+
+            self._scalar = ScalarKernel(self.params, self._rng)
+        self.reset()
 
     def reset(self) -> tuple[Measurement, TrueState]:
         """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
