@@ -172,57 +172,46 @@ class TrueState(_Lazy):
         return theta_phi_from_bend(self.bend)[1]
 
 
-class Plant:
-    """A batch of simulated robots; see the module docstring. A robot with
-    ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+def init_batch(plant: Any, robot: RobotConfig | Sequence[RobotConfig], batch: int | None,
+               seed: int | None, stream_keys: Sequence[int] | None) -> None:
+    """Set-up shared by :class:`Plant` and the Cosserat plant: the robot list (one config
+    repeated ``batch`` times, or one per robot), ``batch``, ``period_s``, the random streams
+    (one generator, or per-robot streams keyed by ``(seed, key)``) and ``params``."""
+    if isinstance(robot, RobotConfig):
+        robots = [robot] * (1 if batch is None else int(batch))
+    else:
+        robots = list(robot)
+        if batch is not None and batch != len(robots):
+            raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
+    if not robots:
+        raise ValueError("a plant needs at least one robot")
+    plant.robots = tuple(robots)
+    plant.batch = len(robots)
+    plant.period_s = robots[0].controller.period_s
+    plant._noise = None
+    if stream_keys is None:
+        plant._rng = np.random.default_rng(seed)
+        plant.params = build_params(robots, plant._rng)
+    else:  # per-robot streams keyed by (seed, key): see fuzzydsl.sim.streams
+        from fuzzydsl.sim import streams
 
-    def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
-                **kwargs: Any) -> Any:
-        first = robot if isinstance(robot, RobotConfig) else next(iter(robot), None)
-        if cls is Plant and first is not None and first.plant.model == "cosserat":
-            from fuzzydsl.sim.cosserat_plant import CosseratPlant
+        keys = [int(k) for k in stream_keys]
+        if len(keys) != plant.batch:
+            raise ValueError(f"{len(keys)} stream keys for a batch of {plant.batch}")
+        plant._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
+        plant._rng = plant._noise.gens[0]
+        plant.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
 
-            return CosseratPlant(robot, *args, **kwargs)
-        return super().__new__(cls)
 
-    def __init__(
-        self,
-        robot: RobotConfig | Sequence[RobotConfig],
-        batch: int | None = None,
-        seed: int | None = 0,
-        fast: bool | None = None,
-        stream_keys: Sequence[int] | None = None,
-    ) -> None:
-        if isinstance(robot, RobotConfig):
-            robots = [robot] * (1 if batch is None else int(batch))
-        else:
-            robots = list(robot)
-            if batch is not None and batch != len(robots):
-                raise ValueError(f"batch={batch} but {len(robots)} robot configs given")
-        if not robots:
-            raise ValueError("a plant needs at least one robot")
-        self.robots: tuple[RobotConfig, ...] = tuple(robots)
-        self.batch = len(robots)
-        self.period_s = robots[0].controller.period_s
-        self._noise = None
-        if stream_keys is None:
-            self._rng = np.random.default_rng(seed)
-            self.params: PlantParams = build_params(robots, self._rng)
-        else:  # per-robot streams keyed by (seed, key): see fuzzydsl.sim.streams
-            from fuzzydsl.sim import streams
+class PlantBase:
+    """What :class:`Plant` and the Cosserat plant share: the batch set up by
+    :func:`init_batch`, the time, the hole angles and the tip-load schedule."""
 
-            keys = [int(k) for k in stream_keys]
-            if len(keys) != self.batch:
-                raise ValueError(f"{len(keys)} stream keys for a batch of {self.batch}")
-            self._noise = streams.KeyedNormals(int(seed or 0), keys, NOISE_PER_STEP)
-            self._rng = self._noise.gens[0]
-            self.params = build_params(robots, None, streams.hole_normals(int(seed or 0), keys))
-        self._scalar = None
-        if fast is not False and self.batch == 1:
-            from fuzzydsl.sim.scalar import ScalarKernel
-
-            self._scalar = ScalarKernel(self.params, self._rng)
-        self.reset()
+    robots: tuple[RobotConfig, ...]
+    params: PlantParams
+    batch: int
+    _t: float
+    _scalar: Any
 
     # ----------------------------------------------------------------- state
     @property
@@ -260,6 +249,36 @@ class Plant:
         ev = self.params.events
         on = (ev[:, :, 1] <= t) & (t < ev[:, :, 2])
         return (ev[:, :, 0] * on).sum(axis=1) + self.params.payload
+
+
+class Plant(PlantBase):
+    """A batch of simulated robots; see the module docstring. A robot with
+    ``plant.model: cosserat`` gets the Cosserat-rod plant (``sim/cosserat_plant.py``)."""
+
+    def __new__(cls, robot: RobotConfig | Sequence[RobotConfig], *args: Any,
+                **kwargs: Any) -> Any:
+        first = robot if isinstance(robot, RobotConfig) else next(iter(robot), None)
+        if cls is Plant and first is not None and first.plant.model == "cosserat":
+            from fuzzydsl.sim.cosserat_plant import CosseratPlant
+
+            return CosseratPlant(robot, *args, **kwargs)
+        return super().__new__(cls)
+
+    def __init__(
+        self,
+        robot: RobotConfig | Sequence[RobotConfig],
+        batch: int | None = None,
+        seed: int | None = 0,
+        fast: bool | None = None,
+        stream_keys: Sequence[int] | None = None,
+    ) -> None:
+        init_batch(self, robot, batch, seed, stream_keys)
+        self._scalar = None
+        if fast is not False and self.batch == 1:
+            from fuzzydsl.sim.scalar import ScalarKernel
+
+            self._scalar = ScalarKernel(self.params, self._rng)
+        self.reset()
 
     def reset(self) -> tuple[Measurement, TrueState]:
         """Motors at 0 (the straight pretensioned robot), no play taken up, ``t = 0``."""
