@@ -112,6 +112,7 @@ def _state_after(ev, X):
     return state
 
 
+@pytest.mark.parametrize("compiled", ["float"], indirect=True)  # double: test_c_equals_numpy
 def test_float_with_huge_and_subnormal_rows(compiled: tuple[str, dict]) -> None:
     """float on NaN/±inf/±1e30/±1e8/subnormal rows: NumPy on the binary32-rounded system
     within FLOAT_TOL of max(range, |value|) per element, NaN where it has NaN, except where
@@ -122,8 +123,7 @@ def test_float_with_huge_and_subnormal_rows(compiled: tuple[str, dict]) -> None:
     from test_c_strict_fuzz import float_exempt, special_inputs
 
     real, evaluators = compiled
-    if real != "float":
-        pytest.skip("the double build is held to NumPy by test_c_equals_numpy")
+    assert real == "float"
     for path in FILES:
         system = load(path)
         X = special_inputs(system, 30, seed=stable_seed(path)).astype(np.float32).astype(float)
