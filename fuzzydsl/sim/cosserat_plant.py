@@ -39,7 +39,6 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fuzzydsl.errors import FzError
 from fuzzydsl.robot.config import RobotConfig
 from fuzzydsl.robot.kinematics import pitch_yaw_roll
 from fuzzydsl.sim.cosserat import RodSolver, rod_model, section_bend
@@ -110,12 +109,7 @@ class CosseratPlant(PlantBase):
     def step(self, motor_mm: ArrayLike, t: float | None = None) -> tuple[Measurement, TrueState]:
         """Move the motors to ``motor_mm`` (``(12,)`` or ``(B, 12)``) and settle at ``t``."""
         t = self._t + self.period_s if t is None else float(t)
-        u = np.asarray(motor_mm, dtype=float)
-        if u.shape == (12,):
-            u = np.broadcast_to(u, (self.batch, 12))
-        elif u.shape != (self.batch, 12):
-            raise FzError(f"motor displacements must have shape (12,) or ({self.batch}, 12), "
-                          f"got {u.shape}")
+        u = self._motor_batch(motor_mm)
         p = self.params
         half = 0.5 * p.backlash[:, None]
         y_new = np.clip(self._y, u - half, u + half)

@@ -213,6 +213,16 @@ class PlantBase:
     _t: float
     _scalar: Any
 
+    def _motor_batch(self, motor_mm: ArrayLike) -> Array:
+        """Motor displacements as ``(B, 12)``: one ``(12,)`` row is shared by the batch."""
+        u = np.asarray(motor_mm, dtype=float)
+        if u.shape == (12,):
+            return np.broadcast_to(u, (self.batch, 12))
+        if u.shape != (self.batch, 12):
+            raise FzError(f"motor displacements must have shape (12,) or ({self.batch}, 12), "
+                          f"got {u.shape}")
+        return u
+
     # ----------------------------------------------------------------- state
     @property
     def time(self) -> float:
@@ -300,12 +310,7 @@ class Plant(PlantBase):
         if self._scalar is not None:
             self._t = t
             return self._scalar.step(motor_mm, t)
-        u = np.asarray(motor_mm, dtype=float)
-        if u.shape == (12,):
-            u = np.broadcast_to(u, (self.batch, 12))
-        elif u.shape != (self.batch, 12):
-            raise FzError(f"motor displacements must have shape (12,) or ({self.batch}, 12), "
-                          f"got {u.shape}")
+        u = self._motor_batch(motor_mm)
         p = self.params
         w3 = self._w.reshape(-1, 3, 2)
         theta = np.hypot(w3[..., 0], w3[..., 1])
