@@ -81,6 +81,11 @@ class FlcSettings:
     makes a run reproducible across evaluators: the NumPy and C backends differ in the last
     bits (~1e-15), which the plant's backlash/friction play would otherwise amplify into
     visibly different trajectories.
+    ``shape_towards_path``: the path runner (``experiments.path_following``) lets the δ5/δ6
+    of the start choose the shape for the path (III.D-3: δ picks the shape at the singular
+    straight start): their signs make the middle section bend towards the side of the
+    path's point farthest from the axis (:meth:`FuzzyController.shape_offsets`; a coordinate
+    within ``shape_axis_mm`` of the axis keeps the YAML's sign). False: the YAML's δ as given.
     """
 
     orientation_gain: float = 0.01
@@ -90,6 +95,9 @@ class FlcSettings:
     efficiency_range: tuple[float, float] = (0.5, 1.0)
 
     efficiency_scale_mm: float = 5.0
+    shape_towards_path: bool = True
+    shape_axis_mm: float = 1.0
+    z_yield_mm: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -174,11 +182,28 @@ class FuzzyController:
         self._motor_matrix = kinematics.motor_from_ideal(basis, robot).T.copy()
 
     # ----------------------------------------------------------------- loop
-    def reset(self, batch: int = 1) -> tuple[FlcState, np.ndarray]:
-        """Initial state (middle section offset by δ5, δ6) and its motor command ``(B, 12)``."""
+    def shape_offsets(self, toward_mm: np.ndarray | None = None) -> tuple[float, float]:
+        """The start's ``(δ5, δ6)``: the YAML's, or with ``toward_mm`` (a tip position) their
+        signs chosen so that the middle section bends towards that point's side of the axis
+        (a negative Δl5 bends it towards +X, Table I). Where the middle bends away from the
+        tip's side, bending it further *raises* the tip, against Table III's middle rows (to
+        sink, bend more): the outer, low part of the workspace is then out of reach (the
+        robot crouches in an S shape with its middle at the limit while the tip is far out)."""
+        c = self.robot.controller
+        d = [c.delta5_mm, c.delta6_mm]
+        if toward_mm is not None:
+            p = np.asarray(toward_mm, dtype=float).reshape(-1)
+            for i in (0, 1):
+                if abs(p[i]) >= self.settings.shape_axis_mm:
+                    d[i] = -math.copysign(abs(d[i]), p[i])
+        return d[0], d[1]
+
+    def reset(self, batch: int = 1, toward_mm: np.ndarray | None = None
+              ) -> tuple[FlcState, np.ndarray]:
+        """Initial state (middle section offset by δ5, δ6; see :meth:`shape_offsets` for
+        ``toward_mm``) and its motor command ``(B, 12)``."""
         v = np.zeros((batch, 3, 2))
-        v[:, 1, 0] = self.robot.controller.delta5_mm
-        v[:, 1, 1] = self.robot.controller.delta6_mm
+        v[:, 1, 0], v[:, 1, 1] = self.shape_offsets(toward_mm)
         return FlcState(v), self.motor(v)
 
     def inputs(self, state: FlcState, fb: Feedback, target: Target) -> np.ndarray:
@@ -203,8 +228,15 @@ class FuzzyController:
             y = np.where(np.isnan(y), 0.0, y)
         return y
 
-    def increments(self, outputs: np.ndarray) -> np.ndarray:
-        """Eq. (8): ideal-displacement increments ``(B, 3, 2)`` mm from outputs ``(B, 10)``."""
+    def increments(self, outputs: np.ndarray, xy_error_mm: np.ndarray | None = None
+                   ) -> np.ndarray:
+        """Eq. (8): ideal-displacement increments ``(B, 3, 2)`` mm from outputs ``(B, 10)``;
+        with ``xy_error_mm`` ``(B,)`` and ``z_yield_mm`` > 0 the Z outputs are scaled by
+        ``1 / (1 + (e_xy / z_yield)^2)`` (see :class:`FlcSettings`)."""
+        y0 = self.settings.z_yield_mm
+        if xy_error_mm is not None and y0 > 0:
+            outputs = outputs.copy()
+            outputs[:, 4:8] /= (1.0 + (np.asarray(xy_error_mm) / y0) ** 2)[:, None]
         return (outputs @ self._gain.T).reshape(-1, 3, 2)
 
     def own_bends(self, v: np.ndarray) -> np.ndarray:
@@ -270,7 +302,8 @@ class FuzzyController:
 
     def step(self, state: FlcState, fb: Feedback, target: Target) -> tuple[FlcState, np.ndarray]:
         """One control period: new state and motor displacements ``(B, 12)`` mm."""
-        out = self.evaluate(self.inputs(state, fb, target))
+        x = self.inputs(state, fb, target)
+        out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
-        v = self.limit(state.ideal_mm + self.increments(out), eta)
+        v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
         return FlcState(v, eta), self.motor(v)

@@ -154,7 +154,11 @@ def run_path_following(
         cstate, motor = ctrl.reset(1, Target(pos_d[first], pitch_d[first], yaw_d[first]))
         ctrl.plan(cstate.q_pref[0], pos_d, pitch_d, yaw_d)  # the model-based IK, beforehand
     else:
-        cstate, motor = ctrl.reset(1)
+        toward = None
+        if ctrl.settings.shape_towards_path:
+            scored = pos_d[t >= 0.0]
+            toward = scored[int(np.argmax(np.hypot(scored[:, 0], scored[:, 1])))]
+        cstate, motor = ctrl.reset(1, toward)
     n = len(t)
     actual = np.empty((n, 3))
     measured = np.empty((n, 3))

@@ -5,7 +5,8 @@ Runs the FLC and the PCC baseline on the plant the robot YAML (and ``--set``) de
 * ``circle`` and ``dual-loop`` (the paper's Fig. 11 paths, constant height),
 * ``helix`` (z moving: 10 mm radius, 4 mm down in two turns),
 * ``steps`` (point-to-point 5 mm steps along X, Y and Z: settling time to < 0.3 mm,
-  steady-state error, overshoot along the step: JSON ``step_response``),
+  steady-state error, overshoot along the step, swing off its line: JSON
+  ``step_response``),
 * ``random-S`` for ``--random N`` seeds: minimum-jerk paths between waypoints drawn inside the
   reachable upright workspace (:mod:`fuzzydsl.experiments.workspace`; within ``--max-rho`` of
   the axis, default 25 mm) at up to ``--max-speed`` (default 3 mm/s),
@@ -14,13 +15,17 @@ Runs the FLC and the PCC baseline on the plant the robot YAML (and ``--set``) de
 
 The plant is built by the same path as every experiment (``run_path_following``), so a
 ``--set plant.model=...`` the robot schema accepts applies here too. Output: one table, one
-figure (``--plot``: top view, height and error over time per path), JSON (``--json``) with one
-entry per path holding the metrics of each controller (and the step metrics / workspace check).
+figure (``--plot``: top view, height and error over time per path), JSON: ``--json OUT.json``
+writes the summary (one entry per path: the metrics of each controller, the step metrics, the
+workspace check) and, per path, ``OUT.<path>.json`` beside it with the same entry and the time
+series of each controller (desired and true tip, error; at :data:`SERIES_HZ`).
 """
 
 from __future__ import annotations
 
+import re
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -46,8 +51,10 @@ SUITE: tuple[str, ...] = ("circle", "dual-loop", "helix", "steps")
 def step_metrics(res: RunResult, jumps: np.ndarray) -> list[dict[str, Any]]:
     """Per step of a :func:`~fuzzydsl.experiments.paths.steps` run: size, settling time (until
     the true tip error stays < :data:`SETTLED_MM`; None if it never does within the hold),
-    steady-state error (mean over the last :data:`STEADY_WINDOW_S` of the hold) and overshoot
-    (how far the tip goes beyond the new target along the step direction, >= 0)."""
+    steady-state error (mean over the last :data:`STEADY_WINDOW_S` of the hold), overshoot
+    (how far the tip goes beyond the new target along the step direction, >= 0) and
+    ``lateral_mm``, the largest distance of the tip from the line of the step (how far a Z step
+    swings it sideways, or an X step up or down)."""
     t = res.t_s
     out = []
     ends = np.append(jumps[1:], t[-1] + 1e-9)
@@ -69,11 +76,15 @@ def step_metrics(res: RunResult, jumps: np.ndarray) -> list[dict[str, Any]]:
         else:
             settle = float(tw[bad[-1] + 1] - ts)
         steady = err[tw >= tw[-1] - STEADY_WINDOW_S]
-        over = float(max(0.0, ((res.actual_mm[win] - target) @ direction).max()))
+        dev = res.actual_mm[win] - target
+        along = dev @ direction
+        over = float(max(0.0, along.max()))
+        # how far the tip swings off the line of the step (e.g. sideways during a Z step)
+        side = np.linalg.norm(dev - along[:, None] * direction[None, :], axis=1)
         out.append({"t_s": float(ts), "size_mm": size,
                     "direction": [float(x) for x in direction],
                     "settling_time_s": settle, "steady_state_error_mm": float(steady.mean()),
-                    "overshoot_mm": over})
+                    "overshoot_mm": over, "lateral_mm": float(side.max())})
     return out
 
 
@@ -137,6 +148,41 @@ def run_suite(robot: RobotConfig, overrides: list[str], seed: int = 0, n_random:
             "seed": seed, "paths": entries}, runs
 
 
+#: Rate of the time series in the per-path JSON files (Hz; the runs are at the control rate).
+SERIES_HZ = 10.0
+
+
+def per_path_file(summary: str, path_name: str) -> str:
+    """The per-path JSON beside the summary ``OUT.json``: ``OUT.<path>.json`` (the path's
+    name made safe for a file name)."""
+    base = Path(summary)
+    stem = base.name[:-5] if base.name.lower().endswith(".json") else base.name
+    safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", path_name).strip("._") or "path"
+    return str(base.with_name(f"{stem}.{safe}.json"))
+
+
+def path_json(entry: dict[str, Any], runs: list[RunResult]) -> dict[str, Any]:
+    """One path's JSON: its summary entry plus, per controller, the scored time series at
+    :data:`SERIES_HZ` (path time, desired and true tip, error)."""
+    out = {k: v for k, v in entry.items() if k != "json"}
+    series: dict[str, Any] = {}
+    for res in runs:
+        on = np.flatnonzero(res.t_s >= 0)
+        if len(on) == 0:
+            continue
+        dt = float(res.t_s[on[1]] - res.t_s[on[0]]) if len(on) > 1 else 1.0
+        pick = on[::max(1, int(round(1.0 / (SERIES_HZ * dt))))]
+
+        def rows(a: np.ndarray, pick: np.ndarray = pick) -> list[Any]:
+            return np.round(a[pick], 4).tolist()
+
+        series[res.controller] = {"t_s": rows(res.t_s), "desired_mm": rows(res.desired_mm),
+                                  "actual_mm": rows(res.actual_mm),
+                                  "error_mm": rows(res.error_mm)}
+    out["series"] = series
+    return out
+
+
 def _mm(x: float | None) -> str:
     return "  diverged" if x is None else f"{x:10.3f}"
 
@@ -163,7 +209,8 @@ def format_table(data: dict[str, Any]) -> str:
                              f"settled (<{SETTLED_MM:g} mm) "
                              f"{'never' if st is None else f'{st:.2f} s'}, steady-state "
                              f"{s['steady_state_error_mm']:.3f} mm, overshoot "
-                             f"{s['overshoot_mm']:.3f} mm")
+                             f"{s['overshoot_mm']:.3f} mm, off the line "
+                             f"{s['lateral_mm']:.3f} mm")
     return "\n".join(lines)
 
 
@@ -258,7 +305,12 @@ def run(args: Any) -> int:
         args.max_speed, args.csv, ctrls, args.backend, args.rules,
         say=lambda m: print(m, file=sys.stderr, flush=True), builtin=builtin)
     print(format_table(data))
-    write_json(args.json, data)
+    if args.json:
+        for entry, per in zip(data["paths"], runs, strict=True):
+            name = per_path_file(args.json, entry["path"])
+            entry["json"] = Path(name).name
+            write_json(name, path_json(entry, per))
+        write_json(args.json, data)
     if args.plot:
         figure(data, runs, args.plot)
     return 0

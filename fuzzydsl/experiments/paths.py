@@ -121,10 +121,10 @@ def helix(
     return _sampled("helix", desc, total, rate_hz, fn)
 
 
-#: The corners of :func:`steps`: 5 mm steps along +X, +Y, -Z, -X, +Z (mm).
+#: The corners of :func:`steps`: 5 mm steps along +X, +Y, -Z, -X, +Z, -Y (mm).
 STEP_POINTS: tuple[tuple[float, float, float], ...] = (
     (5.0, 0.0, 163.5), (10.0, 0.0, 163.5), (10.0, 5.0, 163.5), (10.0, 5.0, 158.5),
-    (5.0, 5.0, 158.5), (5.0, 5.0, 163.5))
+    (5.0, 5.0, 158.5), (5.0, 5.0, 163.5), (5.0, 0.0, 163.5))
 #: How fast a step is (the target jumps within this time), s.
 STEP_RISE_S = 1e-3
 
@@ -143,8 +143,8 @@ def steps(points: tuple[tuple[float, float, float], ...] = STEP_POINTS, hold_s: 
     pos.append(pts[-1])
     zeros = np.zeros(len(t))
     size = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    desc = (f"{len(pts) - 1} steps of {size.min():g}-{size.max():g} mm (+X, +Y, -Z, -X, +Z "
-            f"by default), each held {hold_s:g} s")
+    desc = (f"{len(pts) - 1} steps of {size.min():g}-{size.max():g} mm (+X, +Y, -Z, -X, +Z, "
+            f"-Y by default), each held {hold_s:g} s")
     return TipPath("steps", np.array(t), np.array(pos), zeros, zeros.copy(), desc)
 
 

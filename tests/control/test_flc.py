@@ -79,6 +79,20 @@ def test_reset_offsets_the_middle_section_out_of_the_singularity(flc: FuzzyContr
     assert np.allclose(motor, kinematics.motor_from_ideal(v, ROBOT), atol=1e-6)
 
 
+def test_shape_offsets_bend_the_middle_towards_the_paths_side(flc: FuzzyController) -> None:
+    c = ROBOT.controller
+    d5, d6 = abs(c.delta5_mm), abs(c.delta6_mm)
+    assert flc.shape_offsets() == (c.delta5_mm, c.delta6_mm)
+    # a negative dl5 bends the middle towards +X (Table I): the signs follow the point
+    assert flc.shape_offsets(np.array([30.0, 20.0, 150.0])) == (-d5, -d6)
+    assert flc.shape_offsets(np.array([-30.0, 20.0, 150.0])) == (d5, -d6)
+    assert flc.shape_offsets(np.array([-30.0, -20.0, 150.0])) == (d5, d6)
+    # within shape_axis_mm of the axis a coordinate keeps the YAML's sign
+    assert flc.shape_offsets(np.array([0.5, -20.0, 150.0])) == (c.delta5_mm, d6)
+    state, _ = flc.reset(2, np.array([-30.0, 20.0, 150.0]))
+    assert np.allclose(state.ideal_mm[:, 1], [[d5, -d6], [d5, -d6]])
+
+
 def test_cables_of_a_section_are_antagonistic(flc: FuzzyController) -> None:
     v = np.random.default_rng(0).normal(0, 1.0, (4, 3, 2))
     m = flc.motor(v).reshape(4, 3, 4)

@@ -82,7 +82,11 @@ def test_helix_and_steps_paths(ws) -> None:
     assert check_path(ws, h.position_mm)["outside"] == 0
     s = P.steps()
     jumps = P.step_times(s)
-    assert len(jumps) == 5
+    assert len(jumps) == 6
+    moves = np.diff(np.asarray(P.STEP_POINTS), axis=0)
+    # every direction: +-X, +-Y, +-Z once each
+    assert sorted(map(tuple, np.sign(moves).astype(int))) == sorted(
+        [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)])
     sizes = [np.linalg.norm(s.sample(t + 0.01)[0] - s.sample(t - 0.01)[0]) for t in jumps]
     assert np.allclose(sizes, 5.0)
     assert check_path(ws, s.position_mm)["outside"] == 0
@@ -107,6 +111,12 @@ def test_step_metrics_on_a_synthetic_response() -> None:
     assert m["settling_time_s"] == pytest.approx(last_bad + 0.01, abs=0.011)
     assert m["overshoot_mm"] == pytest.approx((act[after, 0] - 5.0).max(), abs=1e-9)
     assert m["steady_state_error_mm"] < 0.01
+    # the synthetic response stays on the line of the step; move it off by 0.4 mm in y
+    act[after, 1] = 0.4 * np.exp(-tau)
+    res = RunResult("flc", "x", t, des, act, act, np.linalg.norm(act - des, axis=1),
+                    t * 0, t * 0, t * 0, t * 0, [], None, 0.0)
+    (m,) = step_metrics(res, np.array([5.0]))
+    assert m["lateral_mm"] == pytest.approx(0.4, abs=0.01)
 
 
 def test_flc_steps_settle_within_3s_without_overshoot() -> None:
@@ -185,6 +195,13 @@ def test_path_suite_reports_a_csv_outside_the_workspace_before_the_run(
     assert [s["index"] for s in entry["workspace"]["outside_samples"]] == below
     assert entry["workspace"]["max_shortfall_mm"] == pytest.approx(lo - 156.0, abs=1e-6)
     assert entry["controllers"]["flc"]["rmse_mm"] is not None   # run as given, not clipped
+    # --json per path: OUT.<path>.json beside the summary, with the time series
+    assert entry["json"] == "s.low.json"
+    one = json.loads((tmp_path / "s.low.json").read_text())
+    assert one["path"] == "low" and one["workspace"] == entry["workspace"]
+    ser = one["series"]["flc"]
+    assert len(ser["t_s"]) == len(ser["actual_mm"]) == len(ser["error_mm"]) >= 40
+    assert np.allclose(np.diff(ser["t_s"]), 0.1, atol=1e-6)
 
 
 @pytest.mark.slow
@@ -206,7 +223,9 @@ def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     low = data["paths"][-1]["workspace"]
     assert low["outside"] >= 2 and low["max_shortfall_mm"] > 1.5
     assert data["paths"][1]["workspace"]["outside"] == 0
-    assert len(data["paths"][0]["controllers"]["flc"]["step_response"]) == 5
+    assert len(data["paths"][0]["controllers"]["flc"]["step_response"]) == 6
+    for e in data["paths"]:
+        assert (tmp_path / e["json"]).exists()
     rand = data["paths"][1]["controllers"]
     assert rand["flc"]["rmse_mm"] <= 0.2 and rand["flc"]["rmse_mm"] < rand["pcc"]["rmse_mm"]
     assert captured.err.index("OUTSIDE") < captured.err.index("running")
