@@ -64,6 +64,8 @@ controller:
     k8: 0.0175
   # paper: "a tiny value" with delta5 < 0 and delta6 < 0 (category I of Table I). 0.02 mm of
   # cable is 0.23 deg of middle-section bending at r = 5 mm: well below the sensor noise.
+  # Following a path, the signs are chosen so the middle bends towards the path's far side
+  # (fuzzydsl/control/README.md); these signs stand where the path keeps within 1 mm of the axis.
   delta5_mm: -0.02
   delta6_mm: -0.02
 

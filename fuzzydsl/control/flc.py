@@ -86,6 +86,12 @@ class FlcSettings:
     straight start): their signs make the middle section bend towards the side of the
     path's point farthest from the axis (:meth:`FuzzyController.shape_offsets`; a coordinate
     within ``shape_axis_mm`` of the axis keeps the YAML's sign). False: the YAML's δ as given.
+    ``z_yield_mm``: the Z terms of Eq. (8) yield to the X/Y error ``e_xy`` (the horizontal
+    distance to the target): scaled by ``1 / (1 + (e_xy / z_yield_mm)^2)``. Moving Z bends
+    base and middle, which moves the tip sideways ~4x as far as up or down; near the axis,
+    where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
+    while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
+    the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
     """
 
     orientation_gain: float = 0.01
@@ -97,7 +103,7 @@ class FlcSettings:
     efficiency_scale_mm: float = 5.0
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
-    z_yield_mm: float = 0.0
+    z_yield_mm: float = 0.8
 
 
 @dataclass(frozen=True)

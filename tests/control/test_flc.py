@@ -93,6 +93,21 @@ def test_shape_offsets_bend_the_middle_towards_the_paths_side(flc: FuzzyControll
     assert np.allclose(state.ideal_mm[:, 1], [[d5, -d6], [d5, -d6]])
 
 
+def test_z_terms_yield_to_the_xy_error(flc: FuzzyController) -> None:
+    rng = np.random.default_rng(5)
+    out = rng.uniform(-0.7, 0.7, (3, 10))
+    y0 = flc.settings.z_yield_mm
+    assert y0 > 0
+    err = np.array([0.0, y0, 2 * y0])
+    got = flc.increments(out, err)
+    xy, z = out.copy(), out.copy()
+    xy[:, 4:8] = 0.0
+    z[:, [0, 1, 2, 3, 8, 9]] = 0.0
+    scale = np.array([1.0, 0.5, 0.2])[:, None, None]
+    assert np.allclose(got, flc.increments(xy) + scale * flc.increments(z))
+    assert np.allclose(flc.increments(out), flc.increments(out, np.zeros(3)))
+
+
 def test_cables_of_a_section_are_antagonistic(flc: FuzzyController) -> None:
     v = np.random.default_rng(0).normal(0, 1.0, (4, 3, 2))
     m = flc.motor(v).reshape(4, 3, 4)
