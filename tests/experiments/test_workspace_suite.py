@@ -126,6 +126,8 @@ def test_flc_steps_settle_within_3s_without_overshoot() -> None:
         assert m["settling_time_s"] is not None and m["settling_time_s"] <= 3.0, m
         assert m["overshoot_mm"] <= 1.0, m
         assert m["steady_state_error_mm"] < 0.3, m
+        # no swing off the step's line beyond 1 mm either (Z steps moved X/Y by 1.6 mm)
+        assert m["lateral_mm"] <= 1.0, m
 
 
 def lissajous() -> P.TipPath:
@@ -306,3 +308,24 @@ def test_flc_follows_the_descending_helix_better_than_pcc() -> None:
     flc = run_path_following(ROBOT, path, "flc").metrics["rmse_mm"]
     pcc = run_path_following(ROBOT, path, "pcc").metrics["rmse_mm"]
     assert flc <= 0.2 and flc < pcc, (flc, pcc)
+
+
+@pytest.mark.slow
+def test_whole_workspace_path_is_followed_with_the_shape_chosen_for_it(ws) -> None:
+    """Random path over the whole upright workspace (seed 1: out to rho 94 mm, z down to
+    121 mm on the -X/-Y side). With the YAML's delta (middle bending to +X/+Y) the middle bends
+    away from the tip's side there, Table III's middle rows push Z the wrong way and the run
+    diverged; with the delta signs chosen towards the path's far side it follows."""
+    from dataclasses import replace
+
+    from fuzzydsl.control.flc import FuzzyController
+
+    path = P.random_waypoints(ROBOT, 1, workspace=ws, max_rho_mm=None)
+    assert check_path(ws, path.position_mm)["outside"] == 0
+    assert np.hypot(path.position_mm[:, 0], path.position_mm[:, 1]).max() > 90.0
+    ctrl = FuzzyController(ROBOT)
+    res = run_path_following(ROBOT, path, "flc", ctrl=ctrl)
+    assert not res.metrics["diverged"] and res.metrics["rmse_mm"] < 1.0, res.metrics
+    fixed = FuzzyController(ROBOT, evaluator=ctrl.evaluator,
+                            settings=replace(ctrl.settings, shape_towards_path=False))
+    assert run_path_following(ROBOT, path, "flc", ctrl=fixed).metrics["rmse_mm"] > 10.0
