@@ -314,8 +314,9 @@ def test_flc_follows_the_descending_helix_better_than_pcc() -> None:
 def test_whole_workspace_path_is_followed_with_the_shape_chosen_for_it(ws) -> None:
     """Random path over the whole upright workspace (seed 1: out to rho 94 mm, z down to
     121 mm on the -X/-Y side). With the YAML's delta (middle bending to +X/+Y) the middle bends
-    away from the tip's side there, Table III's middle rows push Z the wrong way and the run
-    diverged; with the delta signs chosen towards the path's far side it follows."""
+    away from the tip's side there, Table III's middle rows push Z the wrong way and the tip
+    lags by millimetres (4.4 mm RMSE; it diverged before the Z terms yielded to X/Y); with the
+    delta signs chosen towards the path's far side it follows (0.91 mm)."""
     from dataclasses import replace
 
     from fuzzydsl.control.flc import FuzzyController
@@ -328,4 +329,5 @@ def test_whole_workspace_path_is_followed_with_the_shape_chosen_for_it(ws) -> No
     assert not res.metrics["diverged"] and res.metrics["rmse_mm"] < 1.0, res.metrics
     fixed = FuzzyController(ROBOT, evaluator=ctrl.evaluator,
                             settings=replace(ctrl.settings, shape_towards_path=False))
-    assert run_path_following(ROBOT, path, "flc", ctrl=fixed).metrics["rmse_mm"] > 10.0
+    rmse_fixed = run_path_following(ROBOT, path, "flc", ctrl=fixed).metrics["rmse_mm"]
+    assert rmse_fixed > 3 * res.metrics["rmse_mm"]
