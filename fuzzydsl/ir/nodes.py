@@ -17,8 +17,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING
 
 from fuzzydsl.errors import Span
+
+if TYPE_CHECKING:
+    from fuzzydsl.ir.table_rows import TableRows
 
 
 def _canon_float(x: float) -> float:
@@ -289,13 +293,21 @@ class RuleTable:
 
     Column headers are variable names, or labels (not variables) whose cells each name their
     variable. Each row means ``if c1 and c2 and ... then o1 and o2 ...`` over its non-``/``
-    cells, joined with the block's conjunction.
+    cells, joined with the block's conjunction. The rows are stored by column
+    (:class:`fuzzydsl.ir.table_rows.TableRows`): a big table is a few tuples, not an object
+    per cell.
     """
 
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
-    rows: tuple[TableRow, ...]
+    rows: TableRows  # a sequence of TableRow; a tuple of them is converted
     span: Span | None = _span()
+
+    def __post_init__(self) -> None:
+        from fuzzydsl.ir.table_rows import TableRows  # it builds on Cell and TableRow
+
+        if not isinstance(self.rows, TableRows):
+            object.__setattr__(self, "rows", TableRows.from_rows(self.rows))
 
 
 RuleItem = Rule | RuleTable

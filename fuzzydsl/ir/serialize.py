@@ -12,6 +12,7 @@ from typing import Any
 
 from fuzzydsl.errors import FzError, Span
 from fuzzydsl.ir import nodes
+from fuzzydsl.ir.table_rows import TableRows
 
 FORMAT_VERSION = 1
 _TYPES: dict[str, type] = {t.__name__: t for t in nodes.NODE_TYPES}
@@ -27,7 +28,7 @@ def to_data(node: Any) -> Any:
         if math.isinf(node):
             return {"float": "inf" if node > 0 else "-inf"}
         return node
-    if isinstance(node, tuple):
+    if isinstance(node, (tuple, TableRows)):  # a table's rows as the list of its rows
         return [to_data(x) for x in node]
     if type(node).__name__ in _TYPES:
         out: dict[str, Any] = {"node": type(node).__name__}

@@ -1,7 +1,7 @@
 """Rule tables between parsing and the IR: cells resolved against the declared variables.
 
-The grammar (``fz.lark``) reads a table's header and rows; the Transformer builds them as the
-raw types below. Once the whole system is known, :func:`resolve` reads each cell: under a
+The grammar (``fz.lark``) reads a table's header and rows; the Transformer builds them by
+column as the raw types below (one entry per distinct cell of a column, not per cell). Once the whole system is known, :func:`resolve` reads each cell: under a
 column headed by a variable a cell is ``[HEDGE ...] TERM``; under a label (a header that is not
 a variable) a cell is ``VARIABLE [HEDGE ...] TERM``::
 
@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from fuzzydsl.errors import Span
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import HEDGES
+from fuzzydsl.ir.table_rows import TableRows
 
 CELL_HINT = "a cell is [VARIABLE] [HEDGE ...] TERM, or '/' for don't care"
 
@@ -28,17 +29,54 @@ class RawCell:
     span: Span
 
 
-Cell = RawCell | ir.Cell
-"""A cell of a raw row: as written, or already read (a one-word cell means its term under
-any column)."""
+@dataclass(frozen=True)
+class RawRow:
+    """A table line read token by token (its cells checked and located one by one)."""
+
+    inputs: tuple[RawCell | None, ...]
+    outputs: tuple[RawCell | None, ...]
+    weight: float
+    span: Span
 
 
 @dataclass(frozen=True)
-class RawRow:
-    inputs: tuple[Cell | None, ...]
-    outputs: tuple[Cell | None, ...]
-    weight: float
-    span: Span
+class RawRows:
+    """A table's rows by column, each cell as written: ``columns[j][i]`` indexes
+    ``written[j]``, the distinct texts of column ``j`` (``"/"`` for don't care, padding of a
+    row shorter than the others). Layout as :class:`fuzzydsl.ir.table_rows.TableRows`."""
+
+    n_inputs: int = 0
+    written: tuple[tuple[str, ...], ...] = ()
+    columns: tuple[tuple[int, ...], ...] = ()
+    weights: tuple[float, ...] = ()
+    shapes: tuple[tuple[int, int], ...] | None = None
+    file: str = "<string>"
+    places: tuple[object, ...] | None = None
+
+    @classmethod
+    def build(cls, sides: list[tuple[list[str], list[str]]], weights: list[float], file: str,
+              places: list[object]) -> RawRows:
+        """From each row's input and output cells as written (one dict look-up per cell)."""
+        n_in = max((len(a) for a, _ in sides), default=0)
+        n_out = max((len(b) for _, b in sides), default=0)
+        shapes = [(len(a), len(b)) for a, b in sides]
+        ragged = any(s != (n_in, n_out) for s in shapes)
+        written: list[tuple[str, ...]] = []
+        columns: list[tuple[int, ...]] = []
+        for j in range(n_in + n_out):
+            seen: dict[str, int] = {}
+            add = seen.setdefault
+            if j < n_in:
+                texts = ([a[j] for a, _ in sides] if not ragged else
+                         [a[j] if j < len(a) else "/" for a, _ in sides])
+            else:
+                k = j - n_in
+                texts = ([b[k] for _, b in sides] if not ragged else
+                         [b[k] if k < len(b) else "/" for _, b in sides])
+            columns.append(tuple([add(t, len(seen)) for t in texts]))
+            written.append(tuple(seen))
+        return cls(n_in, tuple(written), tuple(columns), tuple(weights),
+                   tuple(shapes) if ragged else None, file, tuple(places))
 
 
 @dataclass(frozen=True)
@@ -47,21 +85,18 @@ class RawTable:
 
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
-    rows: tuple[RawRow | ir.TableRow, ...]  # a row of one-word cells is read already
+    rows: RawRows
     span: Span
 
 
-def _resolve_cell(cell: Cell | None, header: str, variables: frozenset[str]) -> ir.Cell | None:
-    if cell is None or isinstance(cell, ir.Cell):
-        return cell
-    words = cell.words
+def _resolve_cell(words: tuple[str, ...], header: str, variables: frozenset[str]) -> ir.Cell:
     first = words[0]
     names_variable = len(words) >= 2 and first not in HEDGES and (
         header not in variables or first in variables
     )
     if names_variable:
-        return ir.Cell(words[-1], words[1:-1], first, cell.span)
-    return ir.Cell(words[-1], words[:-1], None, cell.span)
+        return ir.Cell(words[-1], words[1:-1], first)
+    return ir.Cell(words[-1], words[:-1], None)
 
 
 def resolve(table: RawTable, variables: frozenset[str]) -> ir.RuleTable:
@@ -69,23 +104,25 @@ def resolve(table: RawTable, variables: frozenset[str]) -> ir.RuleTable:
 
     Under a label column (header not a variable) a cell's first word is its variable unless the
     cell is a single word or starts with a hedge; under a variable column only a declared
-    variable name is read that way (so ``very N`` stays a hedge).
+    variable name is read that way (so ``very N`` stays a hedge). Each distinct cell of a
+    column is read once.
     """
-    def cells(raw: tuple[Cell | None, ...], headers: tuple[str, ...]
-              ) -> tuple[ir.Cell | None, ...]:
-        padded = _pad(headers, raw)
-        return tuple(_resolve_cell(c, h, variables) for c, h in zip(raw, padded, strict=False))
-
-    rows = tuple(
-        r if isinstance(r, ir.TableRow) else
-        ir.TableRow(cells(r.inputs, table.inputs), cells(r.outputs, table.outputs), r.weight,
-                    r.span)
-        for r in table.rows
-    )
+    raw = table.rows
+    headers = ((*table.inputs, *("",) * max(0, raw.n_inputs - len(table.inputs))),
+               table.outputs)
+    vocab: list[tuple[ir.Cell, ...]] = []
+    columns: list[tuple[int, ...]] = []
+    for j, (texts, col) in enumerate(zip(raw.written, raw.columns, strict=True)):
+        side, k = (0, j) if j < raw.n_inputs else (1, j - raw.n_inputs)
+        header = headers[side][k] if k < len(headers[side]) else ""  # extra cells: as labels
+        cells: dict[ir.Cell, int] = {}
+        index = [-1 if t.strip() == "/" else
+                 cells.setdefault(_resolve_cell(tuple(t.split()), header, variables), len(cells))
+                 for t in texts]
+        if index != list(range(len(texts))):  # a '/', or one cell written two ways
+            col = tuple([index[i] for i in col])
+        vocab.append(tuple(cells))
+        columns.append(col)
+    rows = TableRows(raw.n_inputs, vocab, columns, raw.weights, raw.shapes, raw.file,
+                     raw.places)  # type: ignore[arg-type]
     return ir.RuleTable(table.inputs, table.outputs, rows, table.span)
-
-
-def _pad(headers: tuple[str, ...], cells: tuple[object, ...]) -> tuple[str, ...]:
-    # Rows longer than the header keep their extra cells (validate reports the count), read
-    # as if under a label column.
-    return headers + ("",) * max(0, len(cells) - len(headers))

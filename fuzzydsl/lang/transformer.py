@@ -80,8 +80,8 @@ class _Row:
 _GAP = " \t\f\r"  # the blanks a ROWS token may hold around its lines (as in fz.lark)
 
 
-_Line = tuple[str, int, int, int, "_Setting | None"]
-"""One line of a ROWS token: its text, line, column, offset in the file, and ``with``."""
+_Line = tuple[str, int, int]
+"""One line of a ROWS token: its text, line and column."""
 
 
 def _un(x: Any) -> Any:
@@ -125,10 +125,6 @@ class FzTransformer(Transformer_NonRecursive):
         # closing braces); used by `fuzzydsl fmt` to keep comments in place.
         self.anchors: dict[tuple[Span, str], Span] = {}
         self.uses_at: dict[int, Span] = {}  # id(first variable of a declaration) -> `uses`
-        from fuzzydsl.lang.parser import row_pieces  # the parser imports this module
-
-        self.row_pieces = row_pieces()
-
     # ------------------------------------------------------------ helpers
     def _span(self, meta: Meta | Token) -> Span:
         line = getattr(meta, "line", None)
@@ -464,86 +460,84 @@ class FzTransformer(Transformer_NonRecursive):
         return _Row(toks, weight, self._span(meta))
 
     def _lines(self, row: _Row) -> list[_Line]:
-        """The lines of a ROWS token (``with`` weights the last)."""
+        """The lines of a ROWS token as (text, line, column); its ``with`` weights the last."""
         tok = row.tokens[0]
         out: list[_Line] = []
-        pos = tok.start_pos or 0
         line = tok.line or 0
         column = tok.column or 1
         for text in tok.split("\n"):
             body = text.lstrip(_GAP)
-            lead = len(text) - len(body)
-            out.append((body.rstrip(_GAP), line, column + lead, pos + lead, None))
-            pos += len(text) + 1
+            out.append((body.rstrip(_GAP), line, column + len(text) - len(body)))
             line += 1
             column = 1
-        last = out[-1]
-        out[-1] = (*last[:4], row.weight)
         return out
 
-    def _line_row(self, line: _Line) -> _Row:
+    def _line_row(self, line: _Line, weight: _Setting | None) -> _Row:
         """A line of a ROWS token as a row of one ROW token."""
-        text, number, column, pos, weight = line
-        return _Row((Token("ROW", text, start_pos=pos, line=number, column=column),), weight,
+        text, number, column = line
+        return _Row((Token("ROW", text, line=number, column=column),), weight,
                     Span(self.filename, number, column))
 
     def _row_tokens(self, row: Token) -> tuple[Token, ...]:
         """The CELL, SLASH, BAR and ARROW tokens a ROW token is made of (for the header)."""
         from fuzzydsl.lang.parser import row_pieces  # the parser imports this module
 
-        return tuple(Token(m.lastgroup or "", m.group(), start_pos=row.start_pos + m.start(),
-                           line=row.line, column=row.column + m.start())
+        return tuple(Token(m.lastgroup or "", m.group(), line=row.line,
+                           column=row.column + m.start())
                      for m in row_pieces(bars=True).finditer(row))
-
-    def _fast_row(self, row: _Line) -> tables.RawRow | ir.TableRow:
-        """The row of a line of a ROWS token: well formed by the grammar (cells between bars,
-        one arrow), so its pieces are only located, not checked again."""
-        tok, line, col, _, weight_setting = row
-        file = self.filename
-        sides: tuple[list[tables.Cell | None], list[tables.Cell | None]] = ([], [])
-        side = sides[0]
-        raw = False
-        cell, span_of, raw_cell = ir.Cell, Span, tables.RawCell
-        for m in self.row_pieces.finditer(tok):  # bars are only stepped over
-            kind = m.lastgroup
-            if kind == "CELL":
-                words = m.group().split()
-                span = span_of(file, line, col + m.start())
-                # a one-word cell is its term whatever the columns turn out to be
-                if len(words) == 1:
-                    side.append(cell(words[0], (), None, span))
-                else:
-                    side.append(raw_cell(tuple(words), span))
-                    raw = True
-            elif kind == "SLASH":
-                side.append(None)
-            else:
-                side = sides[1]
-        weight = 1.0 if weight_setting is None else weight_setting.value
-        span = span_of(file, line, col)
-        if raw:
-            return tables.RawRow(tuple(sides[0]), tuple(sides[1]), weight, span)
-        return ir.TableRow(tuple(sides[0]), tuple(sides[1]), weight,  # type: ignore[arg-type]
-                           span)
 
     def table(self, meta: Meta, c: list[Any]) -> tables.RawTable:
         span = self._span(meta)
-        rows: list[_Row | _Line] = [
-            line for r in c if isinstance(r, _Row)
-            for line in (self._lines(r) if r.tokens[0].type == "ROWS" else (r,))]
-        raw = tables.RawTable((), (), (), self._body_start(meta) or span)
-        if rows:
-            head = rows[0] if isinstance(rows[0], _Row) else self._line_row(rows[0])
+        raw = tables.RawTable((), (), tables.RawRows(), self._body_start(meta) or span)
+        lines: list[_Row | _Line] = []
+        weights: dict[int, _Setting] = {}  # line index -> `with`, where written
+        for r in c:
+            if not isinstance(r, _Row):
+                continue
+            if r.tokens[0].type == "ROWS":
+                lines += self._lines(r)
+            else:
+                lines.append(r)
+            if r.weight is not None:
+                weights[len(lines) - 1] = r.weight
+        if lines:
+            head = (lines[0] if isinstance(lines[0], _Row)
+                    else self._line_row(lines[0], weights.get(0)))
             try:
                 inputs, outputs = self._table_header(head)
-                raw = tables.RawTable(inputs, outputs,
-                                      tuple(self._table_row(r) for r in rows[1:]),
-                                      head.span)
+                rows = self._table_rows(lines, weights)
+                raw = tables.RawTable(inputs, outputs, rows, head.span)
             except FzError as err:
                 self.problems.append(err)
         self.anchors[(raw.span, "table")] = span
         self._anchor(raw.span, [], meta)
         return raw
+
+    def _table_rows(self, lines: list[_Row | _Line], weights: dict[int, _Setting]
+                    ) -> tables.RawRows:
+        """The rows after the header, by column: each cell as written ("/" for don't care),
+        each row's weight and place. A line of a ROWS token is well formed by the grammar
+        (cells between bars, one arrow), so it is only split, not checked again; a line read
+        token by token is checked and located cell by cell."""
+        sides: list[tuple[list[str], list[str]]] = []
+        places: list[object] = []
+        for k in range(1, len(lines)):
+            line = lines[k]
+            if isinstance(line, tuple):
+                left, _, right = line[0].partition("=>")
+                sides.append((left.split("|"), right.split("|")))
+                places.append(line)
+                continue
+            row = self._table_row(line)
+            spans = tuple(None if x is None else x.span for x in (*row.inputs, *row.outputs))
+            sides.append(([" ".join(x.words) if x else "/" for x in row.inputs],
+                          [" ".join(x.words) if x else "/" for x in row.outputs]))
+            places.append((row.span, spans))
+        ws = [1.0] * len(sides)
+        for k, w in weights.items():
+            if k > 0:
+                ws[k - 1] = w.value
+        return tables.RawRows.build(sides, ws, self.filename, places)
 
     def _body_start(self, meta: Meta) -> Span | None:
         """Where a table's body begins (just after its ``{``), if it has one."""
@@ -591,9 +585,7 @@ class FzTransformer(Transformer_NonRecursive):
             names.append(tuple(cols))
         return names[0], names[1]
 
-    def _table_row(self, row: _Row | _Line) -> tables.RawRow | ir.TableRow:
-        if isinstance(row, tuple):
-            return self._fast_row(row)
+    def _table_row(self, row: _Row) -> tables.RawRow:
         toks = row.tokens
         if row.weight is not None and toks and toks[-1].type == "BAR":
             toks = toks[:-1]  # `... | with 0.5` is accepted too

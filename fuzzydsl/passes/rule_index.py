@@ -76,14 +76,29 @@ def conjunctive_rules(block: ir.RuleBlock
                         [(c.variable, c.term, c.hedges) for c in item.consequents],
                         item.weight, item.enabled))
             continue
-        heads_in, heads_out = item.inputs, item.outputs
-        for row in item.rows:
-            props = [(c.variable or h, c.term, c.hedges)
-                     for h, c in zip(heads_in, row.inputs, strict=False) if c is not None]
-            cons = [(c.variable or h, c.term, c.hedges)
-                    for h, c in zip(heads_out, row.outputs, strict=False) if c is not None]
-            if props and cons:
-                out.append((props, cons, row.weight, True))
+        out += table_rules(item)
+    return out
+
+
+def table_rules(table: ir.RuleTable) -> list[tuple[list[Prop], list[Prop], float, bool]]:
+    """The rules of a table's rows as :func:`conjunctive_rules` gives them, read from its
+    columns: one proposition per distinct cell of a column, shared by the rows naming it."""
+    rows = table.rows
+    heads = (*table.inputs, *("",) * max(0, rows.n_inputs - len(table.inputs)),
+             *table.outputs)
+    props = [[(c.variable or h, c.term, c.hedges) for c in cells]
+             for h, cells in zip(heads, rows.vocab, strict=False)]
+    n_in = rows.n_inputs
+    shapes = rows.shapes
+    out: list[tuple[list[Prop], list[Prop], float, bool]] = []
+    pin = list(zip(props[:n_in], rows.columns[:n_in], strict=True))
+    pout = list(zip(props[n_in:], rows.columns[n_in:], strict=True))
+    for i, w in enumerate(rows.weights):
+        n_out = len(pout) if shapes is None else shapes[i][1]
+        ante = [p[c[i]] for p, c in pin if c[i] >= 0]
+        cons = [p[c[i]] for p, c in pout[:n_out] if c[i] >= 0]
+        if ante and cons:
+            out.append((ante, cons, w, True))
     return out
 
 

@@ -32,6 +32,7 @@ from fuzzydsl.ir.names import (
     is_hedge,
     is_identifier,
 )
+from fuzzydsl.ir.table_rows import TableRows
 from fuzzydsl.messages import PROPOSITION_FORM, TABLE_MESSAGES
 from fuzzydsl.passes.validate_terms import check_term
 
@@ -312,6 +313,8 @@ class _Checker:
             self.report("a rule table needs input and output columns", span)
         for h in (*t.inputs, *t.outputs):
             self.name(h, "column", span)
+        if self.table_sound(t, b):
+            return
         good: list[ir.TableRow] = []
         for i, row in enumerate(t.rows, 1):
             at = row.span or span
@@ -339,6 +342,44 @@ class _Checker:
         sound: set[tuple[str, str | None, tuple[str, ...], bool]] = set()
         for row in good:
             self.table_row(t, row, b, label, bad_columns, sound)
+
+    def table_sound(self, t: ir.RuleTable, b: ir.RuleBlock) -> bool:
+        """Whether the row-by-row checks below would find nothing, decided from the table's
+        columns (each distinct cell checked once): the usual case of a big table. When they
+        might find something, nothing is reported here and the rows are checked one by one
+        (same messages, same order)."""
+        rows = t.rows
+        n_in = len(t.inputs)
+        if (not isinstance(rows, TableRows) or rows.shapes is not None
+                or rows.n_inputs != n_in or len(rows.columns) != n_in + len(t.outputs)):
+            return False
+        if n_in > 1 and b.conjunction is None:
+            return False
+        if not all(0.0 <= w <= 1.0 for w in rows.weights):  # (nan fails too)
+            return False
+        for cols in (rows.columns[:n_in], rows.columns[n_in:]):
+            if any(-1 in c for c in cols) and any(
+                    all(k < 0 for k in ks) for ks in zip(*cols, strict=True)):
+                return False
+        before = len(self.errors)
+        skip = frozenset(h for h in (*t.inputs, *t.outputs) if h not in self.variables)
+        sound: set[tuple[str, str | None, tuple[str, ...], bool]] = set()
+        needs_implication = False
+        headers = (*t.inputs, *t.outputs)
+        for j, cells in enumerate(rows.vocab):
+            header, consequent = headers[j], j >= n_in
+            for cell in cells:
+                if (cell.variable is None and header not in self.variables) or cell.term == "any":
+                    del self.errors[before:]
+                    return False
+                var = self.cell(cell, header, consequent, skip, sound)
+                if consequent and isinstance(var, ir.OutputVariable) and (
+                        var.defuzzifier is not None):
+                    needs_implication |= var.defuzzifier.kind in INTEGRAL_DEFUZZIFIERS
+        if len(self.errors) != before or (needs_implication and b.implication is None):
+            del self.errors[before:]
+            return False
+        return True
 
     def table_row(self, t: ir.RuleTable, row: ir.TableRow, b: ir.RuleBlock, label: str,
                   skip: frozenset[str],
