@@ -242,7 +242,6 @@ _TERMINAL_WORDS = {
     "STRING": "a string",
     "BOOL": "true or false",
     "COMPARISON": "a comparison (<, <=, ==, !=, >=, >)",
-    "TABLE_BODY": "table rows",
     "ROWS": "cell",  # well-formed table lines read whole begin with a cell, as CELL says
     "$END": "the end of the file",
 }
@@ -273,8 +272,8 @@ _LEXEME = re.compile(r'"[^"\n]*"?|[A-Za-z_][A-Za-z0-9_]*|[0-9][A-Za-z0-9_.]*|=>|
 
 def _lexeme(text: str, tok: Token) -> str:
     """What the reader sees at the token: the root lexer's fallback may hand over a long
-    ``TABLE_BODY`` or ``ROWS`` match, of which only the first word is the culprit."""
-    if tok.type not in ("TABLE_BODY", "ROWS"):
+    ``ROWS`` match, of which only the first word is the culprit."""
+    if tok.type != "ROWS":
         return str(tok)
     pos = tok.start_pos or 0
     while pos < len(text) and text[pos].isspace():
@@ -405,10 +404,7 @@ def syntax_error(err: UnexpectedInput, text: str, filename: str) -> FzError:
                 hint = label
         else:
             found = repr(_lexeme(text, tok))
-            if tok.type == "TABLE_BODY" and found.startswith("'\"") and "\"" not in found[2:]:
-                message = "unterminated string"
-                hint = "a string ends with '\"' on the same line; write \\n for a line break"
-            elif label:
+            if label:
                 message = f"{label}, found {found}"
                 hint = None
             else:

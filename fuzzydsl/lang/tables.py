@@ -1,9 +1,10 @@
 """Rule tables between parsing and the IR: cells resolved against the declared variables.
 
 The grammar (``fz.lark``) reads a table's header and rows; the Transformer builds them by
-column as the raw types below (one entry per distinct cell of a column, not per cell). Once the whole system is known, :func:`resolve` reads each cell: under a
-column headed by a variable a cell is ``[HEDGE ...] TERM``; under a label (a header that is not
-a variable) a cell is ``VARIABLE [HEDGE ...] TERM``::
+column as the raw types below (one entry per distinct cell of a column, not per cell). Once
+the whole system is known, :func:`resolve` reads each cell: under a column headed by a
+variable a cell is ``[HEDGE ...] TERM``; under a label (a header that is not a variable) a
+cell is ``VARIABLE [HEDGE ...] TERM``::
 
     e     | dl5 | x_a => ddl1 | ddl5
     e_x N | N   | P   => P    | N     with 0.5
