@@ -17,7 +17,6 @@ Where a row was written is either ``(text, line, column)``, the row as written (
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Iterable, Iterator, Sequence
 from typing import overload
 
@@ -27,7 +26,6 @@ from fuzzydsl.ir.nodes import Cell, TableRow
 RowPlace = tuple[str, int, int] | tuple["Span | None", "tuple[Span | None, ...]"]
 """Where a row was written (see the module docstring)."""
 
-_SEP = re.compile(r"\||=>")
 _GAP = " \t\f\r"
 
 
@@ -35,13 +33,12 @@ def cell_offsets(text: str) -> list[int]:
     """The offset in ``text`` (a row as written: cells between ``|``, one ``=>``) at which
     each cell begins, inputs then outputs."""
     out: list[int] = []
-    start = 0
-    for m in (*_SEP.finditer(text), None):
-        end = len(text) if m is None else m.start()
-        seg = text[start:end]
-        out.append(start + len(seg) - len(seg.lstrip(_GAP)))
-        if m is not None:
-            start = m.end()
+    left, _, right = text.partition("=>")
+    for base, side in ((0, left), (len(left) + 2, right)):
+        pos = base
+        for seg in side.split("|"):
+            out.append(pos + len(seg) - len(seg.lstrip(_GAP)))
+            pos += len(seg) + 1
     return out
 
 

@@ -84,19 +84,20 @@ def table_rules(table: ir.RuleTable) -> list[tuple[list[Prop], list[Prop], float
     """The rules of a table's rows as :func:`conjunctive_rules` gives them, read from its
     columns: one proposition per distinct cell of a column, shared by the rows naming it."""
     rows = table.rows
-    heads = (*table.inputs, *("",) * max(0, rows.n_inputs - len(table.inputs)),
-             *table.outputs)
+    n_in = rows.n_inputs
+    heads = (*table.inputs, *("",) * max(0, n_in - len(table.inputs)), *table.outputs,
+             *("",) * len(rows.columns))  # (cells past the header: as under labels)
     props = [[(c.variable or h, c.term, c.hedges) for c in cells]
              for h, cells in zip(heads, rows.vocab, strict=False)]
-    n_in = rows.n_inputs
     shapes = rows.shapes
     out: list[tuple[list[Prop], list[Prop], float, bool]] = []
-    pin = list(zip(props[:n_in], rows.columns[:n_in], strict=True))
-    pout = list(zip(props[n_in:], rows.columns[n_in:], strict=True))
+    # as row_rule: cells past the header are not part of the rule
+    pin = list(zip(props[:n_in], rows.columns[:n_in], strict=True))[:len(table.inputs)]
+    pout = list(zip(props[n_in:], rows.columns[n_in:], strict=True))[:len(table.outputs)]
     for i, w in enumerate(rows.weights):
-        n_out = len(pout) if shapes is None else shapes[i][1]
-        ante = [p[c[i]] for p, c in pin if c[i] >= 0]
-        cons = [p[c[i]] for p, c in pout[:n_out] if c[i] >= 0]
+        n_i, n_o = (len(pin), len(pout)) if shapes is None else shapes[i]
+        ante = [p[c[i]] for p, c in pin[:n_i] if c[i] >= 0]
+        cons = [p[c[i]] for p, c in pout[:n_o] if c[i] >= 0]
         if ante and cons:
             out.append((ante, cons, w, True))
     return out

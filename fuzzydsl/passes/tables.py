@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.ir.table_rows import TableRows
 
 
 def row_rule(table: ir.RuleTable, row: ir.TableRow) -> ir.Rule | None:
@@ -29,16 +30,48 @@ def row_rule(table: ir.RuleTable, row: ir.TableRow) -> ir.Rule | None:
     return ir.Rule(antecedent, props_out, row.weight, True, row.span)
 
 
+def table_rules(table: ir.RuleTable) -> Iterator[ir.Rule]:
+    """``row_rule`` of each row, read from the table's columns (no row or cell objects)."""
+    rows = table.rows
+    if not isinstance(rows, TableRows):  # pragma: no cover - RuleTable converts its rows
+        yield from (r for r in (row_rule(table, row) for row in rows) if r is not None)
+        return
+    n_in, cols = rows.n_inputs, rows.columns
+    heads = (*table.inputs, *("",) * max(0, n_in - len(table.inputs)), *table.outputs,
+             *("",) * len(rows.columns))  # (cells past the header: as under labels)
+    # per column and distinct cell: its proposition's (variable, term, hedges)
+    props = [[(c.variable or h, c.term, c.hedges) for c in cells]
+             for h, cells in zip(heads, rows.vocab, strict=False)]
+    shown_in = min(n_in, len(table.inputs))  # cells past the header are not part of the rule
+    prop, and_, rule = ir.Proposition, ir.And, ir.Rule
+    for i, weight in enumerate(rows.weights):
+        shape = rows.shapes[i] if rows.shapes is not None else (n_in, len(cols) - n_in)
+        spans = rows.cell_spans(i) if rows.places is not None else None
+        span = rows.row_span(i)
+        ante: ir.Antecedent | None = None
+        for j in range(min(shape[0], shown_in)):
+            k = cols[j][i]
+            if k >= 0:
+                v, t, h = props[j][k]
+                p = prop(v, t, h, spans[j] if spans else None)
+                ante = p if ante is None else and_(ante, p, span)
+        cons = []
+        for j in range(n_in, n_in + min(shape[1], len(table.outputs))):
+            k = cols[j][i]
+            if k >= 0:
+                v, t, h = props[j][k]
+                cons.append(prop(v, t, h, spans[j] if spans else None))
+        if ante is not None and cons:
+            yield rule(ante, tuple(cons), weight, True, span)
+
+
 def block_rules(block: ir.RuleBlock) -> Iterator[ir.Rule]:
     """The rules of a block in order, tables expanded row by row."""
     for item in block.items:
         if isinstance(item, ir.Rule):
             yield item
         else:
-            for row in item.rows:
-                rule = row_rule(item, row)
-                if rule is not None:
-                    yield rule
+            yield from table_rules(item)
 
 
 def expand_tables(system: ir.System) -> ir.System:

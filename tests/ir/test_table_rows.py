@@ -158,3 +158,31 @@ def test_checking_by_column_finds_what_checking_row_by_row_finds(system: ir.Syst
     finally:
         validate_mod._Checker.table_sound = original  # type: ignore[method-assign]
     assert by_column == by_row
+
+
+def test_rules_read_from_the_columns_are_the_rules_of_the_rows() -> None:
+    from fuzzydsl.passes.rule_index import conjunctive_rules
+    from fuzzydsl.passes.tables import row_rule
+
+    text = full_table_fz(SIZES).replace("t1 | t0 | t1 =>", "t1 | / | very t1 =>")
+    block = parse(text, "big.fz").blocks[0]
+    ragged = ir.RuleTable(("x0", "x1"), ("y",), (
+        ir.TableRow((ir.Cell("t0"),), (ir.Cell("o1"),), 0.5, Span("f", 3, 1)),
+        ir.TableRow((ir.Cell("t0"), ir.Cell("t1"), ir.Cell("t2")), (ir.Cell("o1"), None)),
+        ir.TableRow((None, None), (ir.Cell("o1"),))))
+    for b in (block, replace(block, items=(ragged,))):
+        (table,) = b.items
+        expected = [r for r in (row_rule(table, row) for row in table.rows) if r is not None]
+        got = list(block_rules(b))
+        assert got == expected
+        assert [r.span for r in got] == [r.span for r in expected]
+        assert [[c.span for c in r.consequents] for r in got] == [
+            [c.span for c in r.consequents] for r in expected]
+        assert [r.antecedent.right.span if isinstance(r.antecedent, ir.And) else None
+                for r in got] == [r.antecedent.right.span if isinstance(r.antecedent, ir.And)
+                                  else None for r in expected]
+        from fuzzydsl.passes.rule_index import _conjuncts
+
+        assert conjunctive_rules(b) == [
+            (_conjuncts(r.antecedent), [(c.variable, c.term, c.hedges) for c in r.consequents],
+             r.weight, True) for r in expected]

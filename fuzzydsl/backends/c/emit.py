@@ -304,7 +304,6 @@ class _Emitter:
     # ------------------------------------------------------------ blocks
 
     def block(self, block: ir.RuleBlock) -> None:
-        rules = list(block_rules(block))
         a = block.activation or ir.Activation()
         kind = a.kind
         self.emit(f"/* rule block {_c_comment(block.name or '(unnamed)')}: {kind} */")
@@ -313,6 +312,8 @@ class _Emitter:
 
             if emit_table_block(self, block):
                 return
+        rules = list(block_rules(block))  # (after the table form, which needs none)
+        if kind == "general":
             for rule in rules:
                 if self.effective(rule):
                     self.trigger(rule, self.rule_degree(rule, block), block)
