@@ -4,12 +4,13 @@ Each size is a full table over inputs of six triangles (the issue's 15,552-rule 
 such inputs and one of two), one output of seven triangles, centroid at resolution 101
 (:mod:`fuzzydsl.full_tables`). Measured per size, in one run:
 
-* fuzzydsl: load the ``.fz``, compile for NumPy, one row per call (median), 1,000 rows per call;
+* fuzzydsl: load the ``.fz``, compile for NumPy (wall and CPU time: the machine may be
+  shared), one row per call (median), 1,000 rows per call;
 * C (``--no-c`` to skip): generate the header, ``gcc -O2`` build time of one object with the
   strict flags, time per evaluation on this machine, and ``.text + .data`` of a Cortex-M4F
   object (``arm-none-eabi-gcc -Os``, float) when that compiler is installed;
-* pyfuzzylite: load the same system as ``.fll``, and the time per row of one batch of
-  ``--fl-rows`` rows (its vectorised path, its fastest per row), only up to
+* pyfuzzylite: load the same system as ``.fll`` (wall and CPU time), and the time per row
+  of one batch of ``--fl-rows`` rows (its vectorised path, its fastest per row), only up to
   ``--fl-max-rules`` rules (it is slow for big tables: the bound keeps the run to a few
   minutes); the largest difference from our outputs is printed.
 
@@ -115,8 +116,9 @@ def main() -> int:
     fuzzydsl.parse(full_table_fz((2,)))  # the grammar is built once, on first use
     rng = np.random.default_rng(0)
     rows = []
-    print(f"{'rules':>6s} | {'load s':>7s} {'compile s':>9s} {'1 row ms':>8s} {'1k rows ms':>10s}"
-          f" | {'fl load s':>9s} {'fl row ms':>9s} {'x load':>7s} {'x row':>7s} {'diff':>7s}"
+    print(f"{'rules':>6s} | {'load s':>7s} {'compile s':>9s} {'cpu s':>6s} {'1 row ms':>8s} "
+          f"{'1k rows ms':>10s} | {'fl load s':>9s} {'fl cpu s':>8s} {'fl row ms':>9s} "
+          f"{'x load':>7s} {'x cpu':>6s} {'x row':>7s} {'diff':>7s}"
           f" | {'C gen s':>7s} {'gcc s':>6s} {'C us':>6s} {'M4 KB':>6s}")
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
@@ -128,12 +130,13 @@ def main() -> int:
             fz.write_text(full_table_fz(sizes))
             fll_path.write_text(full_table_fll(sizes))
             r: dict[str, float] = {"rules": n_rules}
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             system = fuzzydsl.load(str(fz))
             r["load"] = time.perf_counter() - t
             t = time.perf_counter()
             ev = fuzzydsl.compile(system)
             r["compile"] = time.perf_counter() - t
+            r["cpu"] = time.process_time() - c  # load + compile, CPU time
             X = rng.uniform(-1.0, 1.0, (1000, len(sizes)))
             ev(X[:1])
             singles = []
@@ -144,9 +147,10 @@ def main() -> int:
             r["row_ms"] = statistics.median(singles) * 1e3
             r["k_ms"] = best_time(lambda ev=ev, X=X: ev(X), 3) * 1e3
             if fl is not None and n_rules <= args.fl_max_rules:
-                t = time.perf_counter()
+                t, c = time.perf_counter(), time.process_time()
                 engine = fl.FllImporter().from_file(str(fll_path))
                 r["fl_load"] = time.perf_counter() - t
+                r["fl_cpu"] = time.process_time() - c
                 m = max(1, args.fl_rows)
                 t = time.perf_counter()
                 engine.input_values = X[:m]  # its vectorised batch: its fastest per row
@@ -162,15 +166,17 @@ def main() -> int:
                 return format(r[key] * scale, fmt) if key in r else format("-", fmt[:-3] + "s")
             x_load = (f"{r['fl_load'] / (r['load'] + r['compile']):7.1f}" if "fl_load" in r
                       else f"{'-':>7s}")
+            x_cpu = (f"{r['fl_cpu'] / r['cpu']:6.1f}" if "fl_cpu" in r else f"{'-':>6s}")
             x_row = (f"{r['fl_row_ms'] / (r['k_ms'] / 1000):7.0f}" if "fl_row_ms" in r
                      else f"{'-':>7s}")
-            print(f"{n_rules:6d} | {f('load', '7.3f')} {f('compile', '9.3f')} "
+            print(f"{n_rules:6d} | {f('load', '7.3f')} {f('compile', '9.3f')} {f('cpu', '6.3f')} "
                   f"{f('row_ms', '8.3f')} {f('k_ms', '10.1f')} | {f('fl_load', '9.2f')} "
-                  f"{f('fl_row_ms', '9.2f')} {x_load} {x_row} {f('diff', '7.1e')} | "
+                  f"{f('fl_cpu', '8.2f')} {f('fl_row_ms', '9.2f')} {x_load} {x_cpu} {x_row} "
+                  f"{f('diff', '7.1e')} | "
                   f"{f('c_gen', '7.2f')} {f('c_build', '6.2f')} {f('c_eval_us', '6.2f')} "
                   f"{f('m4_bytes', '6.1f', 1 / 1024)}", flush=True)
-    print("x load: pyfuzzylite's load / our load + compile; x row: its time per row / ours in "
-          "batches of 1,000")
+    print("x load: pyfuzzylite's load / our load + compile (wall; x cpu: the same in CPU time, "
+          "cpu s being our load + compile); x row: its time per row / ours in batches of 1,000")
     if args.plot and rows:
         _plot(rows, Path(args.plot))
     return 0

@@ -61,7 +61,10 @@ class TableRows(Sequence[TableRow]):
         self.n_inputs = n_inputs
         self.vocab = tuple(tuple(v) for v in vocab)
         self.columns = tuple(c if isinstance(c, tuple) else tuple(c) for c in columns)
-        self.weights = tuple(math.nan if w != w else float(w) for w in weights)
+        ws = tuple(map(float, weights))
+        if not all(map(float.__eq__, ws, ws)):  # NaN: the one canonical object
+            ws = tuple(math.nan if w != w else w for w in ws)
+        self.weights = ws
         self.shapes = None if shapes is None else tuple(shapes)
         self.file = file
         self.places = None if places is None else tuple(places)

@@ -55,29 +55,25 @@ class RawRows:
     places: tuple[object, ...] | None = None
 
     @classmethod
-    def build(cls, sides: list[tuple[list[str], list[str]]], weights: list[float], file: str,
-              places: list[object]) -> RawRows:
-        """From each row's input and output cells as written (one dict look-up per cell)."""
-        n_in = max((len(a) for a, _ in sides), default=0)
-        n_out = max((len(b) for _, b in sides), default=0)
-        shapes = [(len(a), len(b)) for a, b in sides]
-        ragged = any(s != (n_in, n_out) for s in shapes)
+    def build(cls, ins: list[list[str]], outs: list[list[str]], weights: list[float],
+              file: str, places: list[object]) -> RawRows:
+        """From each row's input and output cells as written (no work per cell in Python)."""
+        n_in = max(map(len, ins), default=0)
+        n_out = max(map(len, outs), default=0)
+        ragged = bool(ins) and (min(map(len, ins)) != n_in or min(map(len, outs)) != n_out)
+        shapes = tuple(zip(map(len, ins), map(len, outs), strict=True)) if ragged else None
+        if ragged:  # pad with '/' (the shapes say where a row ends)
+            ins = [a + ["/"] * (n_in - len(a)) for a in ins]
+            outs = [b + ["/"] * (n_out - len(b)) for b in outs]
         written: list[tuple[str, ...]] = []
         columns: list[tuple[int, ...]] = []
-        for j in range(n_in + n_out):
-            seen: dict[str, int] = {}
-            add = seen.setdefault
-            if j < n_in:
-                texts = ([a[j] for a, _ in sides] if not ragged else
-                         [a[j] if j < len(a) else "/" for a, _ in sides])
-            else:
-                k = j - n_in
-                texts = ([b[k] for _, b in sides] if not ragged else
-                         [b[k] if k < len(b) else "/" for _, b in sides])
-            columns.append(tuple([add(t, len(seen)) for t in texts]))
-            written.append(tuple(seen))
-        return cls(n_in, tuple(written), tuple(columns), tuple(weights),
-                   tuple(shapes) if ragged else None, file, tuple(places))
+        for col in (*zip(*ins, strict=True), *zip(*outs, strict=True)) if ins else ():
+            texts = tuple(dict.fromkeys(col))  # distinct, in first-use order
+            index = {t: i for i, t in enumerate(texts)}
+            columns.append(tuple(map(index.__getitem__, col)))
+            written.append(texts)
+        return cls(n_in, tuple(written), tuple(columns), tuple(weights), shapes, file,
+                   tuple(places))
 
 
 @dataclass(frozen=True)
@@ -121,7 +117,7 @@ def resolve(table: RawTable, variables: frozenset[str]) -> ir.RuleTable:
                  cells.setdefault(_resolve_cell(tuple(t.split()), header, variables), len(cells))
                  for t in texts]
         if index != list(range(len(texts))):  # a '/', or one cell written two ways
-            col = tuple([index[i] for i in col])
+            col = tuple(map(index.__getitem__, col))
         vocab.append(tuple(cells))
         columns.append(col)
     rows = TableRows(raw.n_inputs, vocab, columns, raw.weights, raw.shapes, raw.file,

@@ -519,25 +519,27 @@ class FzTransformer(Transformer_NonRecursive):
         each row's weight and place. A line of a ROWS token is well formed by the grammar
         (cells between bars, one arrow), so it is only split, not checked again; a line read
         token by token is checked and located cell by cell."""
-        sides: list[tuple[list[str], list[str]]] = []
+        ins: list[list[str]] = []
+        outs: list[list[str]] = []
         places: list[object] = []
         for k in range(1, len(lines)):
             line = lines[k]
             if isinstance(line, tuple):
                 left, _, right = line[0].partition("=>")
-                sides.append((left.split("|"), right.split("|")))
+                ins.append(left.split("|"))
+                outs.append(right.split("|"))
                 places.append(line)
                 continue
             row = self._table_row(line)
             spans = tuple(None if x is None else x.span for x in (*row.inputs, *row.outputs))
-            sides.append(([" ".join(x.words) if x else "/" for x in row.inputs],
-                          [" ".join(x.words) if x else "/" for x in row.outputs]))
+            ins.append([" ".join(x.words) if x else "/" for x in row.inputs])
+            outs.append([" ".join(x.words) if x else "/" for x in row.outputs])
             places.append((row.span, spans))
-        ws = [1.0] * len(sides)
+        ws = [1.0] * len(ins)
         for k, w in weights.items():
             if k > 0:
                 ws[k - 1] = w.value
-        return tables.RawRows.build(sides, ws, self.filename, places)
+        return tables.RawRows.build(ins, outs, ws, self.filename, places)
 
     def _body_start(self, meta: Meta) -> Span | None:
         """Where a table's body begins (just after its ``{``), if it has one."""

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -222,42 +223,55 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]],
     leaves: list[tuple[str, str, tuple[str, ...]]] = []
     slot_index: dict[tuple[int, str, int], int] = {}
     slot_of: dict[tuple[str, str | None, str], int] = {}
+    # signature -> (per position: leaf -> local index; members; per position: id(prop) ->
+    # local index). Table rows share their propositions' objects (one per distinct cell of a
+    # column), so the look-ups by id spare hashing the same tuples row after row; the objects
+    # live in ``blocks`` throughout.
     sigs: dict[tuple[tuple[str, ...], str | None],
-               tuple[list[dict[int, int]], list[tuple[list[int], list[tuple[int, float]]]]]] = {}
+               tuple[list[dict[int, int]], list[tuple[list[int], list[tuple[int, float]]]],
+                     list[dict[int, int]]]] = {}
+    first = operator.itemgetter(0)
     for b, rules in blocks:
         impl = b.implication or ""
+        slot_by_id: dict[int, int] = {}  # id(consequent) -> slot (-1: a disabled output)
         for props, cons, weight, enabled in rules:
             if not enabled or not (all_enabled or all(enabled_in[v] for v, _, _ in props)):
                 continue
             entries = [] if not one_slot else [(0, weight)]
-            for var, term, _ in (cons if not one_slot else ()):
-                skey = (var, term, impl)
-                if skey not in slot_of:
-                    oi, o = outs[var]
-                    if o.enabled:
-                        key = (oi, impl, term_index(o, term or ""))
-                        slot_of[skey] = slot_index.setdefault(key, len(slot_index))
-                    else:
-                        slot_of[skey] = -1
-                if slot_of[skey] >= 0:
-                    entries.append((slot_of[skey], weight))
+            for c in (cons if not one_slot else ()):
+                slot = slot_by_id.get(id(c))
+                if slot is None:
+                    var, term, _ = c
+                    skey = (var, term, impl)
+                    if skey not in slot_of:
+                        oi, o = outs[var]
+                        if o.enabled:
+                            key = (oi, impl, term_index(o, term or ""))
+                            slot_of[skey] = slot_index.setdefault(key, len(slot_index))
+                        else:
+                            slot_of[skey] = -1
+                    slot = slot_by_id[id(c)] = slot_of[skey]
+                if slot >= 0:
+                    entries.append((slot, weight))
             if not entries:
                 continue
-            ids = []
-            for p in props:
-                leaf = leaf_index.get(p)
-                if leaf is None:
-                    leaf = leaf_index[p] = len(leaves)
-                    leaves.append((p[0], p[1] or "", p[2]))
-                ids.append(leaf)
-            sig = (tuple(p[0] for p in props), b.conjunction if len(props) > 1 else None)
+            sig = (tuple(map(first, props)), b.conjunction if len(props) > 1 else None)
             group = sigs.get(sig)
             if group is None:
-                group = sigs[sig] = ([{} for _ in props], [])
-            local = [pm.setdefault(leaf, len(pm)) for pm, leaf in zip(group[0], ids,
-                                                                       strict=True)]
+                group = sigs[sig] = ([{} for _ in props], [], [{} for _ in props])
+            local = [seen.get(id(p), -1) for seen, p in zip(group[2], props, strict=True)]
+            if -1 in local:
+                for k, p in enumerate(props):
+                    if local[k] >= 0:
+                        continue
+                    leaf = leaf_index.get(p)
+                    if leaf is None:
+                        leaf = leaf_index[p] = len(leaves)
+                        leaves.append((p[0], p[1] or "", p[2]))
+                    pm = group[0][k]
+                    local[k] = group[2][k][id(p)] = pm.setdefault(leaf, len(pm))
             group[1].append((local, entries))
-    groups = [_group(sig, pos_maps, members) for sig, (pos_maps, members) in sigs.items()]
+    groups = [_group(sig, pos_maps, members) for sig, (pos_maps, members, _) in sigs.items()]
     slots = [(-1, "", -1)] if one_slot else sorted(slot_index, key=slot_index.__getitem__)
     return RuleIndex(leaves, slots, groups)
 
