@@ -10,7 +10,8 @@ when asked for. Passes that only need the cells read the columns (:attr:`TableRo
 those rows.
 
 Where a row was written is either ``(text, line, column)``, the row as written (cells between
-``|`` with one ``=>``) from which each cell's column is found again on demand, or
+``|`` with one ``=>``, perhaps blanks around; ``column`` is where the text begins) from which
+each cell's column is found again on demand, or
 ``(row span, cell spans)`` (the row's own cells, inputs then outputs); or nothing.
 """
 
@@ -121,8 +122,10 @@ class TableRows(Sequence[TableRow]):
         place = self.places[i] if self.places is not None else None
         if place is None:
             return None
-        if isinstance(place[0], str):
-            return Span(self.file, place[1], place[2])  # type: ignore[arg-type]
+        if isinstance(place[0], str):  # where its first cell begins
+            text = place[0]
+            lead = len(text) - len(text.lstrip(_GAP))
+            return Span(self.file, place[1], place[2] + lead)  # type: ignore[arg-type, operator]
         return place[0]  # type: ignore[return-value]
 
     def cell_spans(self, i: int) -> tuple[Span | None, ...]:

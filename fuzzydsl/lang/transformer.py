@@ -9,6 +9,7 @@ Lark wraps exceptions raised in callbacks. Meaning is checked later by
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -460,22 +461,20 @@ class FzTransformer(Transformer_NonRecursive):
         return _Row(toks, weight, self._span(meta))
 
     def _lines(self, row: _Row) -> list[_Line]:
-        """The lines of a ROWS token as (text, line, column); its ``with`` weights the last."""
+        """The lines of a ROWS token as (text, line, column of the text), blanks around each
+        line kept (the IR steps over them when it locates a row); ``with`` weights the last."""
         tok = row.tokens[0]
-        out: list[_Line] = []
+        texts = tok.split("\n")
         line = tok.line or 0
-        column = tok.column or 1
-        for text in tok.split("\n"):
-            body = text.lstrip(_GAP)
-            out.append((body.rstrip(_GAP), line, column + len(text) - len(body)))
-            line += 1
-            column = 1
-        return out
+        columns = itertools.chain((tok.column or 1,), itertools.repeat(1))
+        return list(zip(texts, range(line, line + len(texts)), columns, strict=False))
 
     def _line_row(self, line: _Line, weight: _Setting | None) -> _Row:
         """A line of a ROWS token as a row of one ROW token."""
         text, number, column = line
-        return _Row((Token("ROW", text, line=number, column=column),), weight,
+        body = text.lstrip(_GAP)
+        column += len(text) - len(body)
+        return _Row((Token("ROW", body.rstrip(_GAP), line=number, column=column),), weight,
                     Span(self.filename, number, column))
 
     def _row_tokens(self, row: Token) -> tuple[Token, ...]:
@@ -522,19 +521,26 @@ class FzTransformer(Transformer_NonRecursive):
         ins: list[list[str]] = []
         outs: list[list[str]] = []
         places: list[object] = []
-        for k in range(1, len(lines)):
+        k = 1
+        while k < len(lines):
             line = lines[k]
-            if isinstance(line, tuple):
-                left, _, right = line[0].partition("=>")
-                ins.append(left.split("|"))
-                outs.append(right.split("|"))
-                places.append(line)
+            if isinstance(line, tuple):  # a run of lines of ROWS tokens, split in bulk
+                j = k + 1
+                while j < len(lines) and isinstance(lines[j], tuple):
+                    j += 1
+                run = lines[k:j]
+                parts = [t[0].partition("=>") for t in run]  # type: ignore[index]
+                ins += [p[0].split("|") for p in parts]
+                outs += [p[2].split("|") for p in parts]
+                places += run
+                k = j
                 continue
             row = self._table_row(line)
             spans = tuple(None if x is None else x.span for x in (*row.inputs, *row.outputs))
             ins.append([" ".join(x.words) if x else "/" for x in row.inputs])
             outs.append([" ".join(x.words) if x else "/" for x in row.outputs])
             places.append((row.span, spans))
+            k += 1
         ws = [1.0] * len(ins)
         for k, w in weights.items():
             if k > 0:
