@@ -27,10 +27,12 @@ import functools
 import math
 import operator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.ir.table_rows import TableRows
 from fuzzydsl.semantics.hedges import apply_hedges
 from fuzzydsl.semantics.kinds import is_integral
 from fuzzydsl.semantics.norms import TNORMS
@@ -70,15 +72,27 @@ def conjunctive_rules(block: ir.RuleBlock
                       ) -> list[tuple[list[Prop] | None, list[Prop], float, bool]]:
     """The block's rules as (and-ed propositions or None, consequents, weight, enabled), in
     order; table rows are read directly (the rules :func:`row_rule` would build)."""
-    out: list[tuple[list[Prop] | None, list[Prop], float, bool]] = []
+    out = BlockRules()
     for item in block.items:
         if isinstance(item, ir.Rule):
             out.append((_conjuncts(item.antecedent),
                         [(c.variable, c.term, c.hedges) for c in item.consequents],
                         item.weight, item.enabled))
             continue
+        start = len(out)
         out += table_rules(item)
+        out.tables.append((start, len(out), item))
     return out
+
+
+class BlockRules(list):  # type: ignore[type-arg]
+    """:func:`conjunctive_rules`' list, which also says which runs of it are the rows of a
+    table (``tables``: start, stop, table), so that :func:`lower` can read those from the
+    table's columns."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tables: list[tuple[int, int, ir.RuleTable]] = []
 
 
 def table_rules(table: ir.RuleTable) -> list[tuple[list[Prop], list[Prop], float, bool]]:
@@ -234,67 +248,221 @@ def lower(system: ir.System, blocks: list[tuple[ir.RuleBlock, list]],
     for b, rules in blocks:
         impl = b.implication or ""
         slot_by_id: dict[int, int] = {}  # id(consequent) -> slot (-1: a disabled output)
-        for props, cons, weight, enabled in rules:
-            if not enabled or not (all_enabled or all(enabled_in[v] for v, _, _ in props)):
+
+        def slot_of_prop(c: Prop, impl: str = impl) -> int:
+            var, term, _ = c
+            skey = (var, term, impl)
+            if skey not in slot_of:
+                oi, o = outs[var]
+                if o.enabled:
+                    key = (oi, impl, term_index(o, term or ""))
+                    slot_of[skey] = slot_index.setdefault(key, len(slot_index))
+                else:
+                    slot_of[skey] = -1
+            return slot_of[skey]
+
+        def leaf_of(p: Prop) -> int:
+            leaf = leaf_index.get(p)
+            if leaf is None:
+                leaf = leaf_index[p] = len(leaves)
+                leaves.append((p[0], p[1] or "", p[2]))
+            return leaf
+
+        runs = getattr(rules, "tables", [])
+        todo = [(0, len(rules), None)] if not runs else [
+            piece for k, (start, stop, t) in enumerate(runs)
+            for piece in ((runs[k - 1][1] if k else 0, start, None), (start, stop, t))
+        ] + [(runs[-1][1], len(rules), None)]
+        for start, stop, table in todo:
+            if table is not None and not one_slot and _lower_table(
+                    table, b, sigs, slot_of_prop, leaf_of, enabled_in, all_enabled,
+                    rules[start:stop]):
                 continue
-            entries = [] if not one_slot else [(0, weight)]
-            for c in (cons if not one_slot else ()):
-                slot = slot_by_id.get(id(c))
-                if slot is None:
-                    var, term, _ = c
-                    skey = (var, term, impl)
-                    if skey not in slot_of:
-                        oi, o = outs[var]
-                        if o.enabled:
-                            key = (oi, impl, term_index(o, term or ""))
-                            slot_of[skey] = slot_index.setdefault(key, len(slot_index))
-                        else:
-                            slot_of[skey] = -1
-                    slot = slot_by_id[id(c)] = slot_of[skey]
-                if slot >= 0:
-                    entries.append((slot, weight))
-            if not entries:
-                continue
-            sig = (tuple(map(first, props)), b.conjunction if len(props) > 1 else None)
-            group = sigs.get(sig)
-            if group is None:
-                group = sigs[sig] = ([{} for _ in props], [], [{} for _ in props])
-            local = [seen.get(id(p), -1) for seen, p in zip(group[2], props, strict=True)]
-            if -1 in local:
-                for k, p in enumerate(props):
-                    if local[k] >= 0:
-                        continue
-                    leaf = leaf_index.get(p)
-                    if leaf is None:
-                        leaf = leaf_index[p] = len(leaves)
-                        leaves.append((p[0], p[1] or "", p[2]))
-                    pm = group[0][k]
-                    local[k] = group[2][k][id(p)] = pm.setdefault(leaf, len(pm))
-            group[1].append((local, entries))
+            for props, cons, weight, enabled in rules[start:stop]:
+                if not enabled or not (all_enabled or all(enabled_in[v] for v, _, _ in props)):
+                    continue
+                entries = [] if not one_slot else [(0, weight)]
+                for c in (cons if not one_slot else ()):
+                    slot = slot_by_id.get(id(c))
+                    if slot is None:
+                        slot = slot_by_id[id(c)] = slot_of_prop(c)
+                    if slot >= 0:
+                        entries.append((slot, weight))
+                if not entries:
+                    continue
+                sig = (tuple(map(first, props)), b.conjunction if len(props) > 1 else None)
+                group = sigs.get(sig)
+                if group is None:
+                    group = sigs[sig] = ([{} for _ in props], [], [{} for _ in props])
+                local = [seen.get(id(p), -1) for seen, p in zip(group[2], props, strict=True)]
+                if -1 in local:
+                    for k, p in enumerate(props):
+                        if local[k] < 0:
+                            pm = group[0][k]
+                            local[k] = group[2][k][id(p)] = pm.setdefault(leaf_of(p), len(pm))
+                group[1].append((local, entries))
     groups = [_group(sig, pos_maps, members) for sig, (pos_maps, members, _) in sigs.items()]
     slots = [(-1, "", -1)] if one_slot else sorted(slot_index, key=slot_index.__getitem__)
     return RuleIndex(leaves, slots, groups)
 
 
+def _first_use(codes: np.ndarray) -> np.ndarray:
+    """The distinct values of ``codes`` in the order they first appear."""
+    values, first_at = np.unique(codes, return_index=True)
+    return values[np.argsort(first_at, kind="stable")]
+
+
+def _lower_table(table: ir.RuleTable, b: ir.RuleBlock, sigs: dict, slot_of_prop: Any,
+                 leaf_of: Any, enabled_in: dict[str, bool], all_enabled: bool,
+                 rules: list) -> bool:
+    """What :func:`lower`'s loop does with ``rules`` (the table's rows as
+    :func:`table_rules` gives them), from the table's columns with NumPy: slots, leaves,
+    groups and local indices are made in the same order (first use, row by row). False (and
+    nothing done) for a table of irregular rows, which the loop takes."""
+    rows = table.rows
+    n_in, n_out = len(table.inputs), len(table.outputs)
+    if (not isinstance(rows, TableRows) or rows.shapes is not None or rows.n_inputs != n_in
+            or len(rows.columns) != n_in + n_out or not len(rows) or not n_in or not n_out):
+        return False
+    C = np.asarray(rows.columns, dtype=np.int64)  # (columns, rows)
+    Ins, Outs = C[:n_in], C[n_in:]
+    heads = (*table.inputs, *table.outputs)
+    props = [[(c.variable or h, c.term, c.hedges) for c in cells]
+             for h, cells in zip(heads, rows.vocab, strict=True)]
+    keep = (Ins >= 0).any(axis=0) & (Outs >= 0).any(axis=0)  # the rows table_rules gives
+    if int(keep.sum()) != len(rules):  # pragma: no cover - the two read the same rows
+        return False
+    if not all_enabled:
+        for j in range(n_in):
+            off = np.asarray([not enabled_in[p[0]] for p in props[j]] + [False])
+            keep &= ~off[Ins[j]]  # (index -1: the appended False)
+    kept = np.flatnonzero(keep)
+    if not kept.size:
+        return True
+    Ins, Outs = Ins[:, kept], Outs[:, kept]
+    weights = np.asarray(rows.weights, dtype=float)[kept]
+    # slots, made in the order the loop meets them: row by row, consequent by consequent
+    S = np.full(Outs.shape, -1, dtype=np.int64)
+    firsts = []
+    for j in range(n_out):
+        used = Outs[j] >= 0
+        values, first_at = np.unique(Outs[j][used], return_index=True)
+        firsts += [(int(np.flatnonzero(used)[f]) * n_out + j, j, int(v))
+                   for v, f in zip(values, first_at, strict=True)]
+    slot_lut = [np.full(len(props[n_in + j]) + 1, -1, dtype=np.int64) for j in range(n_out)]
+    for _, j, k in sorted(firsts):
+        slot_lut[j][k] = slot_of_prop(props[n_in + j][k])
+    for j in range(n_out):
+        S[j] = slot_lut[j][Outs[j]]
+    fires = (S >= 0).any(axis=0)
+    Ins, S, weights = Ins[:, fires], S[:, fires], weights[fires]
+    if not weights.size:
+        return True
+    # leaves, in first use (row by row, position by position); equal propositions of two
+    # columns are one leaf
+    code_of: dict[Prop, int] = {}
+    codes = [np.asarray([code_of.setdefault(p, len(code_of)) for p in col] + [-1])
+             for col in props[:n_in]]
+    P = np.stack([codes[j][Ins[j]] for j in range(n_in)])  # (positions, rules), -1: '/'
+    on = P >= 0
+    flat = P.T[on.T]  # row-major
+    leaf_by_code = np.full(len(code_of), -1, dtype=np.int64)
+    by_code = list(code_of)
+    for code in _first_use(flat):
+        leaf_by_code[code] = leaf_of(by_code[code])
+    var_code: dict[str, int] = {}
+    V = np.stack([np.asarray([var_code.setdefault(p[0], len(var_code)) for p in col] + [-1])[
+        Ins[j]] for j, col in enumerate(props[:n_in])])
+    var_names = list(var_code)
+    sig_rows, sig_first, sig_of_row = np.unique(V.T, axis=0, return_index=True,
+                                                return_inverse=True)
+    sig_of_row = sig_of_row.reshape(-1)
+    for u in np.argsort(sig_first, kind="stable"):
+        members = np.flatnonzero(sig_of_row == u)
+        positions = np.flatnonzero(sig_rows[u] >= 0)
+        names = tuple(var_names[int(sig_rows[u][j])] for j in positions)
+        sig = (names, b.conjunction if len(names) > 1 else None)
+        group = sigs.get(sig)
+        if group is None:
+            group = sigs[sig] = ([{} for _ in names], [], [{} for _ in names])
+        local = np.empty((len(members), len(positions)), dtype=np.int64)
+        for k, j in enumerate(positions):
+            L = leaf_by_code[P[j, members]]
+            pm = group[0][k]
+            for leaf in _first_use(L):
+                pm.setdefault(int(leaf), len(pm))
+            lut = np.full(int(L.max()) + 1, -1, dtype=np.int64)
+            for leaf, v in pm.items():
+                if leaf < lut.size:
+                    lut[leaf] = v
+            local[:, k] = lut[L]
+        Sg = S[:, members].T  # (rules, consequents)
+        ok = Sg >= 0
+        group[1].append(_Chunk(local, ok.sum(axis=1), Sg[ok],
+                               np.repeat(weights[members], ok.sum(axis=1))))
+    return True
+
+
+@dataclass
+class _Chunk:
+    """Rules of one group lowered together: local indices, entry counts, entries."""
+
+    local: np.ndarray  # (rules, positions)
+    counts: np.ndarray  # (rules,)
+    slots: np.ndarray  # (entries,) in rule order, then consequent order
+    weights: np.ndarray  # (entries,)
+
+
+def _parts(members: list) -> list[_Chunk]:
+    """The members of a group (single rules and chunks, in rule order) as chunks."""
+    out: list[_Chunk] = []
+    singles: list[tuple[list[int], list[tuple[int, float]]]] = []
+
+    def flush() -> None:
+        if singles:
+            out.append(_Chunk(
+                np.asarray([m[0] for m in singles], dtype=np.int64).reshape(len(singles), -1),
+                np.asarray([len(m[1]) for m in singles], dtype=np.int64),
+                np.asarray([s for m in singles for s, _ in m[1]], dtype=np.int64),
+                np.asarray([w for m in singles for _, w in m[1]], dtype=float)))
+            singles.clear()
+
+    for m in members:
+        if isinstance(m, _Chunk):
+            flush()
+            out.append(m)
+        else:
+            singles.append(m)
+    flush()
+    return out
+
+
 def _group(sig: tuple[tuple[str, ...], str | None], pos_maps: list[dict[int, int]],
-           members: list[tuple[list[int], list[tuple[int, float]]]]) -> IndexGroup:
+           members: list) -> IndexGroup:
     sizes = [len(pm) for pm in pos_maps]
     strides = np.ones(len(sizes), dtype=np.int64)
     for j in range(len(sizes) - 2, -1, -1):
         strides[j] = strides[j + 1] * sizes[j + 1]
-    local = np.asarray([m[0] for m in members], dtype=np.int64).reshape(len(members), -1)
+    parts = _parts(members)
+    local = np.concatenate([c.local for c in parts]).reshape(-1, len(sizes))
+    counts_all = np.concatenate([c.counts for c in parts])
+    slots_all = np.concatenate([c.slots for c in parts]).astype(np.intp)
+    weights_all = np.concatenate([c.weights for c in parts]).astype(float)
+    n = len(local)
     keys = local @ strides
     order = np.argsort(keys, kind="stable")
-    counts = np.asarray([len(m[1]) for m in members], dtype=np.int64)[order]
+    counts = counts_all[order]
     ukeys, first = np.unique(keys[order], return_index=True)
     # entries in key order (rules of one key in rule order, then consequent order)
-    e_slot = np.asarray([s for i in order for s, _ in members[i][1]], dtype=np.intp)
-    e_weight = np.asarray([w for i in order for _, w in members[i][1]], dtype=float)
+    entry_start = np.cumsum(counts_all) - counts_all
+    rep = np.repeat(order, counts)
+    within = np.arange(rep.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    eidx = entry_start[rep] + within
     rule_start = np.concatenate([[0], np.cumsum(counts)])
     indptr = np.append(rule_start[first], rule_start[-1]).astype(np.intp)
     return IndexGroup(
         variables=sig[0], conjunction=sig[1],
         leaves=[np.asarray(sorted(pm, key=pm.__getitem__), dtype=np.intp) for pm in pos_maps],
-        strides=strides, keys=ukeys, indptr=indptr, entry_slot=e_slot, entry_weight=e_weight,
-        entry_locals=local[np.repeat(order, counts)], n_rules=len(members),
+        strides=strides, keys=ukeys, indptr=indptr, entry_slot=slots_all[eidx],
+        entry_weight=weights_all[eidx], entry_locals=local[rep], n_rules=n,
     )

@@ -186,3 +186,46 @@ def test_rules_read_from_the_columns_are_the_rules_of_the_rows() -> None:
         assert conjunctive_rules(b) == [
             (_conjuncts(r.antecedent), [(c.variable, c.term, c.hedges) for c in r.consequents],
              r.weight, True) for r in expected]
+
+
+def _index_data(index: object) -> tuple:
+    import numpy as np
+
+    def arr(a: object) -> object:
+        return (a.dtype.kind, a.shape, a.tolist()) if isinstance(a, np.ndarray) else a
+    return (index.leaves, index.slots, [  # type: ignore[attr-defined]
+        (g.variables, g.conjunction, [arr(x) for x in g.leaves], arr(g.strides), arr(g.keys),
+         arr(g.indptr), arr(g.entry_slot), arr(g.entry_weight), arr(g.entry_locals), g.n_rules)
+        for g in index.groups])  # type: ignore[attr-defined]
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(testing.conjunctive_systems(), st.data())
+def test_tables_lowered_from_their_columns_equal_the_rule_by_rule_lowering(
+        system: ir.System, data: st.DataObject) -> None:
+    from fuzzydsl.passes import rule_index
+
+    # some of the system's rules as a table (its '/', disabled inputs and outputs included)
+    ins, outs = system.inputs, system.outputs
+    n_rows = data.draw(st.integers(1, 12))
+    rows = []
+    for _ in range(n_rows):
+        cells_in = tuple(data.draw(st.sampled_from([None, *(ir.Cell(t.name) for t in v.terms)]))
+                         for v in ins)
+        cells_out = tuple(data.draw(st.sampled_from([None, *(ir.Cell(t.name) for t in o.terms)]))
+                          for o in outs)
+        rows.append(ir.TableRow(cells_in, cells_out, data.draw(st.sampled_from([1.0, 0.5]))))
+    table = ir.RuleTable(tuple(v.name for v in ins), tuple(o.name for o in outs), rows)
+    block = system.blocks[0]
+    where = data.draw(st.integers(0, len(block.items)))
+    items = (*block.items[:where], table, *block.items[where:], table)
+    system = replace(system, blocks=(replace(block, items=items), *system.blocks[1:]))
+    if data.draw(st.booleans()):
+        system = replace(system, inputs=(replace(ins[0], enabled=False), *ins[1:]))
+    if data.draw(st.booleans()):
+        system = replace(system, outputs=(replace(outs[0], enabled=False), *outs[1:]))
+    blocks = [(b, rule_index.conjunctive_rules(b)) for b in system.blocks if b.enabled]
+    assert any(r.tables for _, r in blocks)
+    by_column = rule_index.lower(system, blocks)
+    by_rule = rule_index.lower(system, [(b, list(r)) for b, r in blocks])  # no table runs
+    assert _index_data(by_column) == _index_data(by_rule)
