@@ -173,6 +173,8 @@ class RodSolution:
     tensions: Array             # (nt,) motor-side tendon tensions, N
     evaluations: int            # rod integrations used
     residual: float             # scaled boundary residual (<= 1 when converged)
+    wrap: Array                 # (S+1,) bending angle accumulated from the base, rad
+    rod_tensions: Array         # (S+1, nt) tension in the rod at each node (friction), N
 
     @property
     def tip_position(self) -> Array:
@@ -196,7 +198,7 @@ class RodSolver:
         self.predict = not consistent
         self.model = model
         nt = model.n_tendons
-        self._rec = np.zeros((model.h.size + 1, 15 + nt + 6))
+        self._rec = np.zeros((model.h.size + 1, 15 + nt + 7))
         self._pretension_stretch: Array | None = None
         self.reset()
         ei = float(model.kbt[:, :2].max())
@@ -220,55 +222,79 @@ class RodSolver:
     # ------------------------------------------------------------------ API
     def solve_tensions(self, tensions: ArrayLike, tip_force: ArrayLike = (0, 0, 0),
                        tip_moment: ArrayLike = (0, 0, 0), gravity: ArrayLike = (0, 0, 0),
-                       profile: ArrayLike | None = None) -> RodSolution:
+                       friction: ArrayLike = 0.0, sliding: ArrayLike = 1.0,
+                       routing_wrap_rad: ArrayLike = 0.0) -> RodSolution:
         """Shape under motor-side tendon ``tensions`` (N, ``(nt,)``), a tip force (N) and
-        moment (N mm) in the base frame, and ``gravity`` (m/s^2, base frame). ``profile``
-        ``(S, nt)`` scales each tendon's tension along the rod (capstan friction; 1 = none)."""
+        moment (N mm) in the base frame, and ``gravity`` (m/s^2, base frame).
+
+        Capstan friction (coefficient ``friction``, scalar or per tendon): cable ``i`` carries
+        ``T_i exp(-mu_i sigma_i psi)`` at wrap angle ``psi`` from the motor
+        (``routing_wrap_rad`` before the rod, then the rod's own bending, of the shape being
+        solved). ``sliding`` ``sigma_i`` in [-1, 1]: +1 while the cable is pulled in (the
+        tension drops towards the anchor), -1 while it is paid out (it rises), between while
+        it sticks."""
         tau = np.asarray(tensions, dtype=float).reshape(-1)
         if tau.size != self.model.n_tendons:
             raise ValueError(f"{tau.size} tensions for {self.model.n_tendons} tendons")
         zeros = np.zeros(self.model.n_tendons)
-        return self._solve(False, tau, tip_force, tip_moment, gravity, profile, zeros, zeros,
+        return self._solve(False, tau, tip_force, tip_moment, gravity,
+                           self._friction(friction, sliding, routing_wrap_rad), zeros, zeros,
                            zeros + 1.0)
 
     def solve_displacements(self, displacement: ArrayLike, stiffness: ArrayLike,
                             pretension: ArrayLike, tip_force: ArrayLike = (0, 0, 0),
                             tip_moment: ArrayLike = (0, 0, 0), gravity: ArrayLike = (0, 0, 0),
-                            profile: ArrayLike | None = None) -> RodSolution:
+                            friction: ArrayLike = 0.0, sliding: ArrayLike = 1.0,
+                            routing_wrap_rad: ArrayLike = 0.0) -> RodSolution:
         """Shape when the cable ends at the motors are displaced by ``displacement`` (mm,
         negative = pulled in) from the straight pretensioned robot: cable ``i`` carries
-        ``k_i [Δpath_i - y_i + T_pre,i / k_i]_+`` (tension only), ``Δpath`` the change of its
-        path length in the rod. Solved together with the rod (coupled shooting)."""
+        ``k_i [Δpath_i - y_i + T_pre,i / k_i]_+`` at the motor (tension only), ``Δpath`` the
+        change of its path length in the rod; friction as in :meth:`solve_tensions`. Solved
+        together with the rod (coupled shooting)."""
         nt = self.model.n_tendons
         y, k, pre = (_vector(a, nt) for a in (displacement, stiffness, pretension))
         x = self._x[True]
         self._pretension_stretch = pre / k
         if not self._jac_ok[True]:
             x[3:] = pre
-        return self._solve(True, np.zeros(nt), tip_force, tip_moment, gravity, profile,
+        return self._solve(True, np.zeros(nt), tip_force, tip_moment, gravity,
+                           self._friction(friction, sliding, routing_wrap_rad),
                            pre / k - y, self.model.tendon_lengths0, k)
+
+    def _friction(self, friction: ArrayLike, sliding: ArrayLike,
+                  routing_wrap_rad: ArrayLike) -> tuple[Array, Array]:
+        """``(mu sigma, exp(-mu sigma psi_0))`` per tendon, the kernel's friction inputs."""
+        nt = self.model.n_tendons
+        mu, sig, psi0 = (_vector(a, nt) for a in (friction, sliding, routing_wrap_rad))
+        if (mu < 0).any() or not np.isfinite(mu).all():
+            raise ValueError(f"friction coefficients must be >= 0, got {mu}")
+        if not (np.abs(sig) <= 1.0).all():
+            raise ValueError(f"sliding states must lie in [-1, 1], got {sig}")
+        if (psi0 < 0).any() or not np.isfinite(psi0).all():
+            raise ValueError(f"routing wrap angles must be >= 0, got {psi0}")
+        musig = mu * sig
+        return musig, np.exp(-musig * psi0)
 
     # ------------------------------------------------------------------ core
     def _solve(self, disp: bool, tau: Array, tip_force: ArrayLike, tip_moment: ArrayLike,
-               gravity: ArrayLike, profile: ArrayLike | None, stretch0: Array, ell0: Array,
+               gravity: ArrayLike, friction: tuple[Array, Array], stretch0: Array, ell0: Array,
                k: Array) -> RodSolution:
         m = self.model
         nt = m.n_tendons
-        prof = (np.ones((m.h.size, nt)) if profile is None
-                else np.asarray(profile, dtype=float).reshape(m.h.size, nt)) * m.act
+        musig, route = friction
         loads = (np.asarray(tau, dtype=float).copy(),
                  np.asarray(tip_force, dtype=float).reshape(3),
                  np.asarray(tip_moment, dtype=float).reshape(3),
-                 np.asarray(gravity, dtype=float).reshape(3), prof,
+                 np.asarray(gravity, dtype=float).reshape(3), musig, route,
                  np.asarray(stretch0, dtype=float).copy())
         status, evals, res = self._attempt(disp, loads, ell0, k)
         if status != 0:
             # continuation: walk from the last solved loads to the new ones in smaller steps
             prev = self._last.get(disp)
             if prev is None:  # from the unloaded straight rod (cables at their pretension)
-                s0 = self._pretension_stretch if disp else loads[5]
-                prev = (np.zeros(nt), np.zeros(3), np.zeros(3), np.zeros(3), m.act.copy(),
-                        np.asarray(s0, dtype=float).copy())
+                s0 = self._pretension_stretch if disp else loads[6]
+                prev = (np.zeros(nt), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(nt),
+                        np.ones(nt), np.asarray(s0, dtype=float).copy())
                 self.reset()
             for depth in range(1, CONTINUATION_DEPTH + 1):
                 parts = 2 ** depth
@@ -290,16 +316,20 @@ class RodSolver:
             tensions = np.where(x[3:] > SLACK_TOL_N, x[3:], 0.0)
         else:
             tensions = loads[0].copy()
+        psi = rec[:, dim + 6].copy()
+        # tension in the rod at each node: the step ending there (the base node: the first)
+        act = np.concatenate([m.act[:1], m.act], axis=0)
+        rod_t = tensions[None, :] * route[None, :] * np.exp(-musig[None, :] * psi[:, None]) * act
         return RodSolution(
             status == 0, ("converged", "not converged", "integration failed")[status],
             rec[:, 0:3].copy(), rec[:, 3:12].reshape(-1, 3, 3).copy(), rec[:, 12:15].copy(),
             rec[:, 15:dim].copy(), rec[:, dim:dim + 6].copy(), tensions, int(evals),
-            float(res))
+            float(res), psi, rod_t)
 
     def _attempt(self, disp: bool, loads: tuple[Array, ...], ell0: Array,
                  k: Array) -> tuple[int, int, float]:
         m = self.model
-        tau, ftip, ltip, gvec, prof, stretch0 = loads
+        tau, ftip, ltip, gvec, musig, route, stretch0 = loads
         w = m.mass_per_length[:, None] * gvec[None, :]
         fpt = m.node_mass[:, None] * gvec[None, :]
         scale, tol = self._scale_tol[disp]
@@ -309,8 +339,8 @@ class RodSolver:
         if older is not None and self.predict:
             x += x - older   # linear extrapolation of a smoothly moving solution
         status, evals, res = ker.solve_one(
-            x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, prof,
-            m.act, m.r, k, stretch0, np.asarray(ell0, dtype=float), scale, tol, MAX_ITER, vu,
+            x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, musig,
+            route, m.act, m.r, k, stretch0, np.asarray(ell0, dtype=float), scale, tol, MAX_ITER, vu,
             self._rec, self.consistent)
         if status == 0:
             self._jac_ok[disp] = True

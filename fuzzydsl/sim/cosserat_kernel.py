@@ -31,6 +31,11 @@ kept between calls and Broyden-updated (warm start: a slowly moving robot needs 
 integrations per step). In displacement mode the motor tensions are unknowns too, with the
 residual :math:`\tau_i - k_i[\ell_i - \ell_{0,i} - y_i + e_{pre,i}]_+` (slack cables carry
 nothing).
+
+Friction: the local tension is :math:`\tau_i(s) = \tau_{0,i} e^{-\mu\sigma_i\psi(s)}` with
+the wrap angle :math:`\psi' = |(u_x, u_y)|` integrated as one more state, so the capstan
+law uses the wrap of the shape being solved (the continuous limit of a step at every disk;
+the disks are closely spaced).
 """
 
 from __future__ import annotations
@@ -171,7 +176,7 @@ def _strains(nb: np.ndarray, mb: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
 @njit(cache=True)
 def _deriv(y: np.ndarray, n: np.ndarray, kse: np.ndarray, kbt: np.ndarray, tau: np.ndarray,
            act: np.ndarray, r: np.ndarray, vu: np.ndarray, dy: np.ndarray) -> bool:
-    """``dy/ds`` of ``y = [p(3), R(9, rows), m(3), ell(nt)]`` (vu updated in place)."""
+    """``dy/ds`` of ``y = [p(3), R(9, rows), m(3), ell(nt), psi]`` (vu updated in place)."""
     nt = tau.shape[0]
     nb = np.empty(3)
     mb = np.empty(3)
@@ -201,22 +206,30 @@ def _deriv(y: np.ndarray, n: np.ndarray, kse: np.ndarray, kbt: np.ndarray, tau: 
             dy[15 + i] = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
         else:
             dy[15 + i] = 0.0
+    # wrap angle of the cables: the backbone's bending (torsion turns them about the axis
+    # without wrapping them on the disks)
+    dy[15 + nt] = np.sqrt(u[0] * u[0] + u[1] * u[1])
     return True
 
 
 @njit(cache=True)
 def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
-              nstart: np.ndarray, w: np.ndarray, tau: np.ndarray, act: np.ndarray,
-              r: np.ndarray, vu: np.ndarray, rec: np.ndarray, record: bool) -> bool:
-    """RK4 from the base (p = 0, R = I, m = ``m0``) over the steps ``h``. ``tau`` ``(S, nt)``
-    local tensions, ``act`` ``(S, nt)`` 1 where the tendon is present, ``nstart`` ``(S, 3)``
-    the force just after each step's start, ``w`` ``(S, 3)`` distributed force per length.
-    ``vu`` (6) is the strain guess in and the tip strains out. ``rec`` ``(S+1, 15+nt+6)``
-    receives the state and strains at each node; with ``record`` the strains are re-solved at
-    the node itself (else they are the last RK stage's, within O(h) of it)."""
+              nstart: np.ndarray, w: np.ndarray, tau0: np.ndarray, musig: np.ndarray,
+              act: np.ndarray, r: np.ndarray, vu: np.ndarray, rec: np.ndarray,
+              record: bool) -> bool:
+    """RK4 from the base (p = 0, R = I, m = ``m0``) over the steps ``h``. ``tau0`` ``(nt)``
+    the tensions entering the rod at its base; along the rod tendon ``i`` carries
+    ``tau0_i exp(-musig_i psi(s))`` (capstan friction, ``musig = mu sigma``), ``psi`` the
+    bending angle accumulated from the base, integrated with the state (so the wrap angle is
+    that of the shape being solved). ``act`` ``(S, nt)`` 1 where the tendon is present,
+    ``nstart`` ``(S, 3)`` the force just after each step's start, ``w`` ``(S, 3)`` distributed
+    force per length. ``vu`` (6) is the strain guess in and the tip strains out. ``rec``
+    ``(S+1, 15+nt+7)`` receives the state ``[p, R, m, ell]``, the strains and ``psi`` at each
+    node; with ``record`` the strains are re-solved at the node itself (else they are the
+    last RK stage's, within O(h) of it)."""
     ns = h.shape[0]
     nt = r.shape[0]
-    dim = 15 + nt
+    dim = 16 + nt
     y = np.zeros(dim)
     y[3] = 1.0
     y[7] = 1.0
@@ -228,36 +241,58 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     k4 = np.empty(dim)
     yt = np.empty(dim)
     n = np.empty(3)
-    rec[0, :dim] = y
+    tj = np.empty(nt)
+    e = 15 + nt          # ell ends, psi is y[e]; rec: state, strains, psi
+    rec[0, :e] = y[:e]
+    rec[0, e + 6] = 0.0
     for j in range(ns):
         hj = h[j]
-        tj = tau[j]
         aj = act[j]
         n[:] = nstart[j]
+        _tensions(tau0, musig, y[e], aj, tj)
         if not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, k1):
             return False
         if j == 0:
-            rec[0, dim:dim + 6] = vu
+            rec[0, e:e + 6] = vu
         n[:] = nstart[j] - 0.5 * hj * w[j]
         yt[:] = y + 0.5 * hj * k1
+        _tensions(tau0, musig, yt[e], aj, tj)
         if not _deriv(yt, n, kse[j], kbt[j], tj, aj, r, vu, k2):
             return False
         yt[:] = y + 0.5 * hj * k2
+        _tensions(tau0, musig, yt[e], aj, tj)
         if not _deriv(yt, n, kse[j], kbt[j], tj, aj, r, vu, k3):
             return False
         n[:] = nstart[j] - hj * w[j]
         yt[:] = y + hj * k3
+        _tensions(tau0, musig, yt[e], aj, tj)
         if not _deriv(yt, n, kse[j], kbt[j], tj, aj, r, vu, k4):
             return False
         y += hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         # strains consistent with the node's state (the last stage's are at y + h k3)
-        if record and not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, yt):
-            return False
-        rec[j + 1, :dim] = y
-        rec[j + 1, dim:dim + 6] = vu
+        if record:
+            _tensions(tau0, musig, y[e], aj, tj)
+            if not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, yt):
+                return False
+        rec[j + 1, :e] = y[:e]
+        rec[j + 1, e:e + 6] = vu
+        rec[j + 1, e + 6] = y[e]
     if not np.all(np.isfinite(y)):
         return False
     return True
+
+
+@njit(cache=True)
+def _tensions(tau0: np.ndarray, musig: np.ndarray, psi: float, act: np.ndarray,
+              out: np.ndarray) -> None:
+    """Local tensions at wrap angle ``psi`` (capstan: ``tau0 exp(-mu sigma psi)``)."""
+    for i in range(tau0.shape[0]):
+        if act[i] == 0.0 or tau0[i] == 0.0:
+            out[i] = 0.0
+        elif musig[i] == 0.0:
+            out[i] = tau0[i]
+        else:
+            out[i] = tau0[i] * np.exp(-musig[i] * psi)
 
 
 @njit(cache=True)
@@ -275,7 +310,8 @@ def _loads(h: np.ndarray, w: np.ndarray, fpt: np.ndarray, ftip: np.ndarray,
 @njit(cache=True)
 def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
               kbt: np.ndarray, nstart: np.ndarray, w: np.ndarray, tau_motor: np.ndarray,
-              prof: np.ndarray, act: np.ndarray, r: np.ndarray, ltip: np.ndarray,
+              musig: np.ndarray, route: np.ndarray, act: np.ndarray, r: np.ndarray,
+              ltip: np.ndarray,
               k: np.ndarray, stretch0: np.ndarray, ell0: np.ndarray, vu: np.ndarray,
               rec: np.ndarray, record: bool, out: np.ndarray) -> bool:
     """Boundary residual of the unknowns ``x`` (see the module docstring)."""
@@ -284,8 +320,7 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
     if mode_disp:
         for i in range(nt):
             tm[i] = max(x[3 + i], 0.0)
-    tau = prof * tm
-    ok = integrate(x[0:3], h, kse, kbt, nstart, w, tau, act, r, vu, rec, record)
+    ok = integrate(x[0:3], h, kse, kbt, nstart, w, tm * route, musig, act, r, vu, rec, record)
     if not ok:
         return False
     last = rec[-1]
@@ -301,7 +336,8 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
 def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
               h: np.ndarray, kse: np.ndarray, kbt: np.ndarray, w: np.ndarray,
               fpt: np.ndarray, ftip: np.ndarray, ltip: np.ndarray, tau_motor: np.ndarray,
-              prof: np.ndarray, act: np.ndarray, r: np.ndarray, k: np.ndarray,
+              musig: np.ndarray, route: np.ndarray,
+              act: np.ndarray, r: np.ndarray, k: np.ndarray,
               stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray, tol: np.ndarray,
               max_iter: int, vu: np.ndarray, rec: np.ndarray,
               consistent: bool) -> tuple[int, int, float]:
@@ -320,16 +356,16 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     vu_base = vu.copy()
     evals = 0
     vu[:] = vu_base
-    if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r, ltip, k,
-                     stretch0, ell0, vu, rec, False, f):
+    if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
+                     ltip, k, stretch0, ell0, vu, rec, False, f):
         jac_ok = False
         # restart from the unloaded guess
         x[0:3] = 0.0
         vu[:] = 0.0
         vu[2] = 1.0
         vu_base[:] = vu
-        if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r, ltip,
-                         k, stretch0, ell0, vu, rec, False, f):
+        if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
+                         ltip, k, stretch0, ell0, vu, rec, False, f):
             return 2, 2, np.inf
         evals += 1
     evals += 1
@@ -351,8 +387,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
                 dx = 1e-6 * max(abs(x[c]), scale[c])
                 xt[c] += dx
                 vu[:] = vu_base
-                if not _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act,
-                                 r, ltip, k, stretch0, ell0, vu, rec, False, ft):
+                if not _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig,
+                                 route, act, r, ltip, k, stretch0, ell0, vu, rec, False, ft):
                     return 2, evals, np.inf
                 evals += 1
                 for i in range(nx):
@@ -369,8 +405,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
         for _ in range(12):
             xt[:] = x + lam * step
             vu[:] = vu_base
-            good = _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r,
-                             ltip, k, stretch0, ell0, vu, rec, False, fn)
+            good = _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route,
+                             act, r, ltip, k, stretch0, ell0, vu, rec, False, fn)
             evals += 1
             if good:
                 nn = 0.0
@@ -402,8 +438,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     # when the node strains must be exactly consistent (statics output, residual checks)
     if consistent and status == 0:
         vu[:] = vu_base
-        if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, prof, act, r, ltip,
-                         k, stretch0, ell0, vu, rec, True, f):
+        if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
+                         ltip, k, stretch0, ell0, vu, rec, True, f):
             return 2, evals, np.inf
         evals += 1
     # the base strains are the next call's guess
@@ -415,12 +451,15 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
 def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.ndarray,
                 has_older: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
                 mpl: np.ndarray, node_mass: np.ndarray, gravity: np.ndarray,
-                ftip: np.ndarray, prof: np.ndarray, act: np.ndarray, r: np.ndarray,
+                ftip: np.ndarray, musig: np.ndarray, route: np.ndarray,
+              act: np.ndarray, r: np.ndarray,
                 k: np.ndarray, stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray,
                 tol: np.ndarray, max_iter: int, vu: np.ndarray, rec: np.ndarray,
                 dead: np.ndarray, status: np.ndarray, evals: np.ndarray) -> None:
     """:func:`solve_one` in displacement mode for ``B`` robots of the same grid (leading axis
-    ``b`` on every array), with the linear-extrapolation predictor; a robot that fails keeps
+    ``b`` on every array; ``musig``/``route`` ``(B, nt)`` the friction inputs of
+    :func:`integrate`, ``route = exp(-mu sigma psi_0)`` from the motor to the rod's base),
+    with the linear-extrapolation predictor; a robot that fails keeps
     its previous warm start (``status[b] != 0``) for the caller's continuation; robots marked
     ``dead`` are skipped (``status`` 3)."""
     nb = x.shape[0]
@@ -446,8 +485,9 @@ def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.
         for j in range(ns + 1):
             fpt[j] = node_mass[b, j] * g
         st, ev, _ = solve_one(x[b], jac[b], jac_ok[b], True, h[b], kse[b], kbt[b], w, fpt,
-                              ftip[b], zeros3, tau0, prof[b], act[b], r[b], k[b], stretch0[b],
-                              ell0[b], scale[b], tol[b], max_iter, vu[b], rec[b], False)
+                              ftip[b], zeros3, tau0, musig[b], route[b], act[b], r[b], k[b],
+                              stretch0[b], ell0[b], scale[b], tol[b], max_iter, vu[b], rec[b],
+                              False)
         status[b] = st
         evals[b] = ev
         if st == 0:
