@@ -109,10 +109,11 @@ plant:
 rod:
   backbone:
     # Not given. The vertebrae of [22] bend about an elastic core; modelled as a NiTi rod
-    # (E = 54 GPa, G = E / 2.6, 6450 kg/m^3, the values TDCR-Modeling uses for NiTi) of
-    # 0.5 mm radius: EI = 2.65e3 N mm^2, stiff in extension and shear like a vertebra chain.
+    # (E = 54 GPa, Poisson 0.3 so G = E / 2.6, 6450 kg/m^3, the values TDCR-Modeling uses for
+    # NiTi) of 0.5 mm radius: EI = 2.65e3 N mm^2, stiff in extension and shear like a
+    # vertebra chain. G follows E (poisson_ratio) so the robustness study can sample E alone.
     youngs_modulus_gpa: 54.0
-    shear_modulus_gpa: 20.77
+    poisson_ratio: 0.3
     outer_radius_mm: 0.5
     density_kg_per_m3: 6450.0
     # paper: the 4 mm silicone rod (payload simulator) in the working channel. Silicone of
@@ -182,11 +183,26 @@ robustness:
     - name: tip_mass
       key: plant.tip_load.payload_kg
       range: [0.0, 0.1]
-    # Hook for other plant models (plant.model): list their material and friction keys with
-    # `models: [NAME]`, e.g. for a Cosserat plant its Young's modulus and disk friction:
-    #   - name: youngs_modulus
-    #     key: plant.cosserat.youngs_modulus_gpa
-    #     distribution: normal
-    #     sd: 5.0
-    #     range: [40.0, 70.0]
-    #     models: [cosserat]
+    # The Cosserat plant's material (plant.model: cosserat; the PCC plant has no rod).
+    # Friction above applies to both plants (the Cosserat plant's capstan law at the disks).
+    # Superelastic NiTi: the apparent modulus of wire from different suppliers and lots
+    # spans ~40-75 GPa (austenite 75-83, martensite 28-41 GPa in NiTi datasheets); 54 GPa
+    # (TDCR-Modeling's value) as the mean, truncated to [40, 70].
+    - name: youngs_modulus
+      key: rod.backbone.youngs_modulus_gpa
+      distribution: normal
+      sd: 6.0
+      range: [40.0, 70.0]
+      models: [cosserat]
+    # NiTi ~0.33 (datasheets); 0.28-0.36 covers metals of the kind (sets G = E / (2 (1 + nu))).
+    - name: poisson_ratio
+      key: rod.backbone.poisson_ratio
+      range: [0.28, 0.36]
+      models: [cosserat]
+    # The silicone payload rod: Shore 20A-70A silicone has E ~ 0.8-6 MPa, i.e. EI = E pi 2^4 / 4
+    # = 10-75 N mm^2 for the 4 mm rod (nominal 38, E = 3 MPa).
+    - name: payload_rod_bending
+      key: rod.backbone.extra_bending_stiffness_nmm2
+      distribution: loguniform
+      range: [10.0, 75.0]
+      models: [cosserat]

@@ -1,8 +1,18 @@
 r"""``fuzzydsl experiment statics``: the static shape of a tendon-driven robot (Cosserat rod).
 
 ``--robot FILE --tension-n T1,...,Tn [--tip-force-n FX,FY,FZ] [--tip-moment-nmm MX,MY,MZ]
-[--json OUT] [--plot OUT.png]``. Tensions are in N in the YAML's tendon order (a full robot such
-as cr3: its cables l1..l12), forces in the base frame; gravity as the robot file says. The JSON
+[--friction-mu MU [--sliding pull|release] [--routing-wrap-deg DEG]] [--json OUT]
+[--plot OUT.png]``. Tensions are in N in the YAML's tendon order (a full robot such as cr3: its
+cables l1..l12), forces in the base frame; gravity as the robot file says.
+
+Friction: with ``--friction-mu`` the tensions are those at the motor end, and the cables slide
+through the disks in the direction ``--sliding`` says: ``pull`` (being pulled in, the loading
+branch: the tension drops towards the anchor by the capstan law
+:math:`T e^{-\mu\psi}`, :math:`\psi` the wrap angle of the routing plus the rod's own
+bending up to that point) or ``release`` (paid out, the unloading branch: it rises,
+:math:`T e^{+\mu\psi}`). The two branches bound the hysteresis of the robot at those motor
+tensions; a cable that sticks lies between them. The JSON then also has the tension each
+tendon has left at its anchor. The JSON
 has ``tip_position_mm``, ``tip_rotation`` (3 x 3, rows), ``converged`` / ``diverged``, the
 backbone points, the tendon displacements (change of each tendon's path length) and the
 constant-curvature shape for those displacements (per section, least squares of the arc model),
@@ -22,6 +32,8 @@ from numpy.typing import NDArray
 from fuzzydsl.errors import FzError, Span
 
 HELP = "static shape under tendon tensions and a tip force (Cosserat rod)"
+#: ``--sliding`` values and their sliding state sigma (+1: tension drops towards the anchor).
+SLIDING = {"pull": 1.0, "release": -1.0}
 
 Array = NDArray[np.float64]
 
@@ -34,6 +46,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="force at the tip in the base frame, N (default 0,0,0)")
     parser.add_argument("--tip-moment-nmm", default="0,0,0", metavar="MX,MY,MZ",
                         help="moment at the tip in the base frame, N mm (default 0,0,0)")
+    parser.add_argument("--friction-mu", type=float, default=0.0, metavar="MU",
+                        help="capstan friction coefficient of the cables in the disks; the "
+                             "tensions are then the motor-end ones (default 0: none)")
+    parser.add_argument("--sliding", choices=SLIDING, default="pull",
+                        help="direction the cables slide with friction: pull (pulled in, "
+                             "tension drops towards the anchor) or release (paid out, it "
+                             "rises); default pull")
+    parser.add_argument("--routing-wrap-deg", type=float, default=0.0, metavar="DEG",
+                        help="wrap angle of the cables between the motors and the rod's base, "
+                             "deg (default 0)")
 
 
 def parse_numbers(text: str, option: str, count: int | None = None) -> list[float]:
@@ -70,7 +92,8 @@ def cc_backbone(model: Any, bends: Array, points_per_section: int = 20) -> Array
 
 
 def solve_statics(robot: Any, tensions: list[float], tip_force: list[float],
-                  tip_moment: list[float] | None = None) -> dict[str, Any]:
+                  tip_moment: list[float] | None = None, friction_mu: float = 0.0,
+                  sliding: str = "pull", routing_wrap_deg: float = 0.0) -> dict[str, Any]:
     """The statics result as JSON-ready data (see the module docstring)."""
     from fuzzydsl.sim.cosserat import RodSolver, gravity_vector, rod_model
 
@@ -82,12 +105,25 @@ def solve_statics(robot: Any, tensions: list[float], tip_force: list[float],
     if any(t < 0 for t in tensions):
         raise FzError("--tension-n: a tendon can only pull; tensions must not be negative",
                       Span("--tension-n"))
+    if not (math.isfinite(friction_mu) and friction_mu >= 0.0):
+        raise FzError(f"--friction-mu must be a number >= 0, got {friction_mu}",
+                      Span("--friction-mu"))
+    if not (math.isfinite(routing_wrap_deg) and 0.0 <= routing_wrap_deg <= 3600.0):
+        raise FzError(f"--routing-wrap-deg must be between 0 and 3600, got {routing_wrap_deg}",
+                      Span("--routing-wrap-deg"))
+    if sliding not in SLIDING:
+        raise FzError(f"--sliding must be one of {', '.join(SLIDING)}, got '{sliding}'",
+                      Span("--sliding"))
     if hasattr(robot, "plant"):
         g = gravity_vector(robot.plant.gravity_m_per_s2, robot.plant.gravity_direction)
     else:
         g = gravity_vector(robot.gravity_m_per_s2, robot.gravity_direction)
-    sol = RodSolver(model).solve_tensions(tensions, tip_force, tip_moment or (0, 0, 0), g)
+    sol = RodSolver(model).solve_tensions(tensions, tip_force, tip_moment or (0, 0, 0), g,
+                                          friction=friction_mu, sliding=SLIDING[sliding],
+                                          routing_wrap_rad=math.radians(routing_wrap_deg))
     data: dict[str, Any] = {
+        "friction_mu": friction_mu, "sliding": sliding if friction_mu > 0 else None,
+        "routing_wrap_deg": routing_wrap_deg,
         "robot": robot.name, "model": "cosserat", "tensions_n": list(tensions),
         "tendons": list(model.tendon_names), "tip_force_n": list(tip_force),
         "tip_moment_nmm": list(tip_moment or (0.0, 0.0, 0.0)), "gravity_m_per_s2": g.tolist(),
@@ -107,6 +143,7 @@ def solve_statics(robot: Any, tensions: list[float], tip_force: list[float],
         backbone_mm=sol.positions.tolist(),
         disks_mm=sol.positions[model.disk_nodes].tolist(),
         tendon_displacements_mm=disp.tolist(),
+        anchor_tensions_n=sol.rod_tensions[ends, np.arange(model.n_tendons)].tolist(),
         cc_bend_rad=bends.tolist(),
         cc_backbone_mm=cc_backbone(model, bends).tolist(),
     )
@@ -158,14 +195,17 @@ def run(args: argparse.Namespace) -> int:
     tensions = parse_numbers(args.tension_n, "--tension-n")
     force = parse_numbers(args.tip_force_n, "--tip-force-n", 3)
     moment = parse_numbers(args.tip_moment_nmm, "--tip-moment-nmm", 3)
-    data = solve_statics(robot, tensions, force, moment)
+    data = solve_statics(robot, tensions, force, moment, args.friction_mu, args.sliding,
+                         args.routing_wrap_deg)
     write_json(args.json, data)
     if not data["converged"]:
         print(f"{data['robot']}: the rod solve did not converge ({data['status']}); "
               "no shape reported (diverged: true)")
         return 2
     tip = data["tip_position_mm"]
-    print(f"{data['robot']}: tip at ({tip[0]:.3f}, {tip[1]:.3f}, {tip[2]:.3f}) mm "
+    fric = (f", friction mu = {data['friction_mu']:g} sliding {data['sliding']}"
+            if data["friction_mu"] > 0 else "")
+    print(f"{data['robot']}: tip at ({tip[0]:.3f}, {tip[1]:.3f}, {tip[2]:.3f}) mm{fric} "
           f"(converged, {data['rod_integrations']} rod integrations); constant-curvature "
           f"shape for the same tendon displacements: tip {data['cc_tip_error_mm']:.2f} mm away")
     if args.plot:

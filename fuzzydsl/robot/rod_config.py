@@ -26,8 +26,11 @@ class BackboneConfig:
     (e.g. cr3's silicone payload rod) added to the rod's own."""
 
     youngs_modulus_gpa: float = field(metadata=_POS)
-    shear_modulus_gpa: float = field(metadata=_POS)
     outer_radius_mm: float = field(metadata=_POS)
+    #: G; 0 (the default) derives it from ``poisson_ratio`` as ``E / (2 (1 + nu))``, so a
+    #: study that samples E keeps the material consistent. Give one or the other.
+    shear_modulus_gpa: float = field(default=0.0, metadata=_NONNEG)
+    poisson_ratio: float = field(default=0.0, metadata={"ge": 0.0, "lt": 0.5})
     inner_radius_mm: float = field(default=0.0, metadata=_NONNEG)
     density_kg_per_m3: float = field(default=0.0, metadata=_NONNEG)
     extra_bending_stiffness_nmm2: float = field(default=0.0, metadata=_NONNEG)
@@ -35,10 +38,24 @@ class BackboneConfig:
     extra_mass_kg_per_m: float = field(default=0.0, metadata=_NONNEG)
 
     def _checks(self) -> list[tuple[str, str]]:
+        out: list[tuple[str, str]] = []
         if self.inner_radius_mm >= self.outer_radius_mm:
-            return [("inner_radius_mm",
-                     f"must be less than outer_radius_mm = {self.outer_radius_mm:g}")]
-        return []
+            out.append(("inner_radius_mm",
+                        f"must be less than outer_radius_mm = {self.outer_radius_mm:g}"))
+        if self.shear_modulus_gpa > 0.0 and self.poisson_ratio > 0.0:
+            out.append(("poisson_ratio", "give either shear_modulus_gpa or poisson_ratio, "
+                                         "not both"))
+        if self.shear_modulus_gpa == 0.0 and self.poisson_ratio == 0.0:
+            out.append(("shear_modulus_gpa", "is not set: give it, or poisson_ratio "
+                                             "(G = E / (2 (1 + nu)))"))
+        return out
+
+    @property
+    def shear_modulus(self) -> float:
+        """G in GPa: the given one, or ``E / (2 (1 + nu))``."""
+        if self.shear_modulus_gpa > 0.0:
+            return self.shear_modulus_gpa
+        return self.youngs_modulus_gpa / (2.0 * (1.0 + self.poisson_ratio))
 
     @property
     def area_mm2(self) -> float:

@@ -236,3 +236,137 @@ def test_statics_cli_reports_a_failed_solve_as_diverged(tmp_path, capsys) -> Non
     data = json.loads(out.read_text())
     assert data["diverged"] and not data["converged"] and data["tip_position_mm"] is None
     assert "did not converge" in capsys.readouterr().out
+
+
+def _capstan_arc(t: float, r: float, ei: float, mu_sigma: float, psi0: float,
+                 length: float, n: int = 20001) -> tuple[np.ndarray, float]:
+    """Closed form of a single tendon with capstan friction on an inextensible rod: the
+    curvature is tau(s) r / EI with tau = T exp(-mu sigma (psi0 + psi)), psi' = curvature, so
+    psi(s) = ln(1 + c a s) / c (c = mu sigma, a = T r exp(-c psi0) / EI); tip of the arc."""
+    a = t * r * math.exp(-mu_sigma * psi0) / ei
+    s = np.linspace(0.0, length, n)
+    psi = a * s if mu_sigma == 0 else np.log1p(mu_sigma * a * s) / mu_sigma
+    ds = s[1] - s[0]
+    trap = lambda f: float(np.sum(0.5 * (f[1:] + f[:-1])) * ds)  # noqa: E731
+    return np.array([0.0, trap(np.sin(psi)), trap(np.cos(psi))]), float(psi[-1])
+
+
+def test_capstan_friction_matches_the_closed_form_and_gives_hysteresis(demo) -> None:
+    """Tendon 1 (proximal, +Y) at 4 N from the motor, mu = 0.2 after a 0.3 rad routing turn:
+    pulling in (sigma +1) the tension drops along the rod, paying out (-1) it rises; the wrap
+    angle is the solved shape's own bending. Tip angle and position against the closed form;
+    the loading/unloading difference is the one the capstan law predicts and vanishes with
+    mu = 0."""
+    robot, model = demo
+    ei = _ei(robot)
+    end = model.section_end_nodes[0]
+    ends, angles, tips = {}, {}, {}
+    for mu, sigma in ((0.2, 1.0), (0.2, -1.0), (0.0, 1.0), (0.0, -1.0)):
+        sol = RodSolver(model).solve_tensions([4.0, 0, 0, 0, 0, 0], friction=mu,
+                                              sliding=sigma, routing_wrap_rad=0.3)
+        assert sol.converged
+        arc_end, psi_end = _capstan_arc(4.0, 10.0, ei, mu * sigma, 0.3, 200.0)
+        assert sol.wrap[end] == pytest.approx(psi_end, abs=2e-4)
+        # segment 2 is straight: the tip frame is bent by psi_end only
+        angles[(mu, sigma)] = math.acos(sol.tip_rotation[2, 2])
+        assert angles[(mu, sigma)] == pytest.approx(psi_end, abs=2e-4)
+        np.testing.assert_allclose(sol.positions[end], arc_end, atol=0.02)
+        # the tension in the rod follows the capstan law along it from the given motor side
+        expected = 4.0 * np.exp(-mu * sigma * (0.3 + sol.wrap[1:end + 1]))
+        np.testing.assert_allclose(sol.rod_tensions[1:end + 1, 0], expected, rtol=1e-9)
+        ends[(mu, sigma)], tips[(mu, sigma)] = sol.positions[end], sol.tip_position
+    # hysteresis: paying out (-1) vs pulling in (+1) at the same motor tension
+    pull, pay = _capstan_arc(4.0, 10.0, ei, 0.2, 0.3, 200.0), \
+        _capstan_arc(4.0, 10.0, ei, -0.2, 0.3, 200.0)
+    np.testing.assert_allclose(ends[(0.2, -1.0)] - ends[(0.2, 1.0)], pay[0] - pull[0],
+                               atol=0.04)
+    assert angles[(0.2, -1.0)] - angles[(0.2, 1.0)] == pytest.approx(pay[1] - pull[1],
+                                                                       abs=4e-4)
+    assert pay[1] - pull[1] > 0.1                           # 7 deg: a large effect
+    assert np.linalg.norm(tips[(0.2, -1.0)] - tips[(0.2, 1.0)]) > 10.0
+    np.testing.assert_allclose(tips[(0.0, 1.0)], tips[(0.0, -1.0)], atol=1e-9)
+
+
+def test_friction_inputs_are_checked(demo) -> None:
+    _, model = demo
+    for kw in ({"friction": -0.1}, {"sliding": 1.5}, {"routing_wrap_rad": -1.0}):
+        with pytest.raises(ValueError):
+            RodSolver(model).solve_tensions([1.0, 0, 0, 0, 0, 0], **kw)
+
+
+def test_tip_moment_bends_into_a_constant_curvature_arc(demo) -> None:
+    """A pure tip moment M about +X gives the uniform curvature M / EI (towards -Y)."""
+    robot, model = demo
+    moment = 40.0   # N mm: 0.79 rad over the 400 mm rod
+    sol = RodSolver(model).solve_tensions(np.zeros(6), tip_moment=[moment, 0, 0])
+    assert sol.converged
+    k = moment / _ei(robot)
+    s = model.node_s
+    arc = np.stack([0 * s, -(1 - np.cos(k * s)) / k, np.sin(k * s) / k], axis=1)
+    np.testing.assert_allclose(sol.positions, arc, atol=0.01)
+    np.testing.assert_allclose(sol.strains[:, 3], k, rtol=1e-6)   # about body x: z turns to -Y
+    # the internal moment equals the tip moment everywhere (no force acts)
+    np.testing.assert_allclose(sol.moments, np.tile([moment, 0, 0], (s.size, 1)), atol=1e-6)
+
+
+def test_cr3_payload_rod_stiffness_adds_to_the_backbone() -> None:
+    """cr3's silicone payload rod (extra_bending_stiffness_nmm2) stiffens bending: a base
+    cable bends the base section with curvature tau r / (E I + EI_payload)."""
+    curv = {}
+    for extra in (38.0, 0.0):
+        robot = load_rod_robot(CR3, [f"rod.backbone.extra_bending_stiffness_nmm2={extra}"])
+        model = rod_model(robot)
+        tau = np.zeros(12)
+        tau[0] = 6.0
+        sol = RodSolver(model).solve_tensions(tau)
+        assert sol.converged
+        end = model.section_end_nodes[0]
+        bb = robot.rod.backbone
+        ei = bb.youngs_modulus_gpa * 1e3 * bb.second_moment_mm4 + extra
+        expected = 6.0 * robot.geometry.cable_hole_radius_mm / ei
+        kappa = np.hypot(sol.strains[1:end + 1, 3], sol.strains[1:end + 1, 4])
+        np.testing.assert_allclose(kappa, expected, rtol=2e-3)
+        curv[extra] = kappa.mean()
+    assert curv[0.0] > curv[38.0] * 1.01   # the payload rod's 38 N mm^2 is 1.4 % of EI
+
+
+def test_shear_modulus_from_poisson_ratio() -> None:
+    from fuzzydsl.errors import FzError
+
+    robot = load_rod_robot(CR3)
+    bb = robot.rod.backbone
+    assert bb.shear_modulus == pytest.approx(bb.youngs_modulus_gpa / 2.6)
+    soft = load_rod_robot(CR3, ["rod.backbone.youngs_modulus_gpa=40"])
+    assert rod_model(soft).kse[0, 0] == pytest.approx(rod_model(robot).kse[0, 0] * 40 / 54)
+    with pytest.raises(FzError, match="rod.backbone.poisson_ratio"):
+        load_rod_robot(CR3, ["rod.backbone.shear_modulus_gpa=20"])
+    with pytest.raises(FzError, match="rod.backbone.poisson_ratio"):
+        load_rod_robot(CR3, ["rod.backbone.poisson_ratio=0.5"])
+
+
+def test_statics_cli_friction_branches(tmp_path, capsys) -> None:
+    """--friction-mu: the tensions are at the motor; pull (loading) bends less than release
+    (unloading), the anchor tension drops resp. rises by the capstan factor; bad input named."""
+    from fuzzydsl.cli.main import main
+
+    runs = {}
+    for sliding in ("pull", "release"):
+        out = tmp_path / f"{sliding}.json"
+        rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "0,0,0,3,0,0",
+                   "--friction-mu", "0.15", "--sliding", sliding, "--routing-wrap-deg", "30",
+                   "--json", str(out)])
+        assert rc == 0
+        runs[sliding] = json.loads(out.read_text())
+    pull, release = runs["pull"], runs["release"]
+    assert pull["sliding"] == "pull" and pull["friction_mu"] == 0.15
+    bend = {k: math.acos(np.array(v["tip_rotation"])[2, 2]) for k, v in runs.items()}
+    psi = math.radians(30) + bend["pull"]      # tendon 4 runs to the tip: the whole bend
+    assert pull["anchor_tensions_n"][3] == pytest.approx(3.0 * math.exp(-0.15 * psi),
+                                                         rel=1e-6)
+    assert release["anchor_tensions_n"][3] > 3.0
+    assert bend["release"] > bend["pull"] * 1.05
+    assert "sliding pull" in capsys.readouterr().out
+    rc = main(["experiment", "statics", "--robot", str(DEMO), "--tension-n", "0,0,0,3,0,0",
+               "--friction-mu", "-0.1"])
+    assert rc != 0
+    assert "--friction-mu" in capsys.readouterr().err
