@@ -33,8 +33,11 @@ MAX_ITER = 40
 #: A cable whose solved tension is below this is slack (the tension unknown is converged to
 #: ``k * STRETCH_TOL_MM`` of zero).
 SLACK_TOL_N = 1e-5
-#: A failed solve is retried by walking from the last solved loads in up to 2**depth steps.
-CONTINUATION_DEPTH = 5
+#: A failed solve is retried by walking from the last solved loads (or the unloaded rod) to
+#: the new ones in adaptive steps (doubled after a success, halved after a failure), down to
+#: this fraction of the way and at most CONTINUATION_TRIES solves.
+CONTINUATION_MIN_STEP = 1.0 / 256.0
+CONTINUATION_TRIES = 60
 
 
 @dataclass(frozen=True)
@@ -296,19 +299,21 @@ class RodSolver:
                 prev = (np.zeros(nt), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(nt),
                         np.ones(nt), np.asarray(s0, dtype=float).copy())
                 self.reset()
-            for depth in range(1, CONTINUATION_DEPTH + 1):
-                parts = 2 ** depth
-                ok = True
-                for j in range(1, parts + 1):
-                    lam = j / parts
-                    mid = tuple(a + lam * (b - a) for a, b in zip(prev, loads, strict=True))
-                    status, e2, res = self._attempt(disp, mid, ell0, k)
-                    evals += e2
-                    if status != 0:
-                        ok = False
-                        break
-                if ok:
-                    break
+            # adaptive steps: double after a success, halve after a failure
+            lam, dlam, tries = 0.0, 0.5, 0
+            while lam < 1.0 and dlam >= CONTINUATION_MIN_STEP and tries < CONTINUATION_TRIES:
+                tries += 1
+                target = min(1.0, lam + dlam)
+                mid = tuple(a + target * (b - a) for a, b in zip(prev, loads, strict=True))
+                status, e2, res = self._attempt(disp, mid, ell0, k)
+                evals += e2
+                if status == 0:
+                    lam = target
+                    dlam *= 2.0
+                else:
+                    dlam *= 0.5
+            if lam < 1.0 and status == 0:
+                status = 1   # stopped part-way: the loads asked for were not reached
         rec = self._rec
         dim = 15 + nt
         x = self._x[disp]

@@ -47,6 +47,10 @@ from numba import njit
 #: this; the error left is then of its square (quadratic convergence), ~1e-12.
 STRAIN_TOL = 1e-6
 STRAIN_MAX_IT = 30
+#: Width over which the cable law ``T = k [stretch]_+`` is rounded (see :func:`_softplus`).
+SLACK_SMOOTHING_MM = 1e-5
+#: Backtracking of a shooting step: at most this many halvings (a step of 2^-16).
+LINE_SEARCH_HALVINGS = 16
 
 
 @njit(cache=True)
@@ -308,6 +312,17 @@ def _loads(h: np.ndarray, w: np.ndarray, fpt: np.ndarray, ftip: np.ndarray,
 
 
 @njit(cache=True)
+def _softplus(e: float) -> float:
+    """``max(e, 0)`` rounded over :data:`SLACK_SMOOTHING_MM`: a cable's stretch that carries
+    tension. The kink of the exact law stalls Newton when a cable goes slack; rounded it
+    leaves a slack cable ``k * 0.69 * SLACK_SMOOTHING_MM`` at zero stretch, ~1e-4 N."""
+    z = e / SLACK_SMOOTHING_MM
+    if z > 30.0:
+        return e
+    return SLACK_SMOOTHING_MM * np.log1p(np.exp(z))
+
+
+@njit(cache=True)
 def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
               kbt: np.ndarray, nstart: np.ndarray, w: np.ndarray, tau_motor: np.ndarray,
               musig: np.ndarray, route: np.ndarray, act: np.ndarray, r: np.ndarray,
@@ -317,9 +332,9 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
     """Boundary residual of the unknowns ``x`` (see the module docstring)."""
     nt = r.shape[0]
     tm = tau_motor.copy()
-    if mode_disp:
+    if mode_disp:   # (negative only on the way: the solution is k softplus(.) > 0)
         for i in range(nt):
-            tm[i] = max(x[3 + i], 0.0)
+            tm[i] = x[3 + i]
     ok = integrate(x[0:3], h, kse, kbt, nstart, w, tm * route, musig, act, r, vu, rec, record)
     if not ok:
         return False
@@ -328,7 +343,7 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
     if mode_disp:
         for i in range(nt):
             e = last[15 + i] - ell0[i] + stretch0[i]
-            out[3 + i] = (x[3 + i] - k[i] * max(e, 0.0)) / k[i]
+            out[3 + i] = x[3 + i] / k[i] - _softplus(e)
     return True
 
 
@@ -399,10 +414,14 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
         if not _solve6(a, step):
             jac_ok = False
             continue
-        # damped step: halve until the residual decreases
+        # damped step: halve until the scaled sum of squares decreases (the Newton direction
+        # is a descent direction of it; the max norm, the convergence test, need not drop)
+        merit = 0.0
+        for i in range(nx):
+            merit += (f[i] / tol[i]) ** 2
         lam = 1.0
         accepted = False
-        for _ in range(12):
+        for _ in range(LINE_SEARCH_HALVINGS):
             xt[:] = x + lam * step
             vu[:] = vu_base
             good = _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route,
@@ -410,9 +429,11 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
             evals += 1
             if good:
                 nn = 0.0
+                mm = 0.0
                 for i in range(nx):
                     nn = max(nn, abs(fn[i]) / tol[i])
-                if nn < fnorm or nn <= 1.0:
+                    mm += (fn[i] / tol[i]) ** 2
+                if mm < (1.0 - 1e-4 * lam) * merit or nn <= 1.0:
                     accepted = True
                     break
             lam *= 0.5

@@ -131,3 +131,76 @@ def test_a_robot_that_cannot_be_solved_is_reported_diverged() -> None:
         assert np.isfinite(st.tip_position_mm[1]).all()
         _, st = plant.step(np.zeros((2, 12)))   # stays diverged, the other robot goes on
         assert st.diverged.tolist() == [True, False] and np.isfinite(st.tip_position_mm[1]).all()
+
+
+def test_hysteresis_is_the_capstan_branch_of_the_statics() -> None:
+    """A slow motor sweep out and back: at the same motor position the loading and unloading
+    tips differ, each is the statics solution (sim.cosserat, checked against the capstan
+    closed form in test_cosserat) for the sliding state the plant reached — +1 on the cables
+    being pulled in, -1 on those paid out — and the difference vanishes with mu = 0."""
+    from fuzzydsl.sim.cosserat import RodSolver
+
+    def sweep(over: list[str]) -> tuple[object, list[np.ndarray], list[np.ndarray]]:
+        robot = load_robot(CR3, QUIET + ["plant.effects.backlash=false"] + over)
+        plant = Plant(robot)
+        plant.reset()
+        path = [_motor(robot, -3.0 * k / 30) for k in range(31)]
+        seen = []
+        for u in path + path[::-1]:
+            _, st = plant.step(u)
+            seen.append((st.tip_position_mm[0].copy(), plant._sigma[0].copy()))
+        return plant, path[15], [seen[15], seen[46]]
+
+    plant, u_mid, ((tip_up, sig_up), (tip_down, sig_down)) = sweep([])
+    p = plant.params
+    moving = np.abs(plant.models[0].r[:, 0]) > 1.0       # cables with a real share of the bend
+    du = _motor(plant.robots[0], -0.1)
+    assert np.all(sig_up[moving] == -np.sign(du[moving]))   # pulled in -> +1
+    assert np.all(sig_down[moving] == np.sign(du[moving]))
+    for tip, sig in ((tip_up, sig_up), (tip_down, sig_down)):
+        sol = RodSolver(plant.models[0]).solve_displacements(
+            u_mid, p.k_cable[0], p.pretension[0], gravity=p.gravity[0], friction=p.friction[0],
+            sliding=sig, routing_wrap_rad=p.wrap0[0])
+        assert sol.converged
+        np.testing.assert_allclose(tip, sol.tip_position, atol=1e-4)
+    assert np.linalg.norm(tip_up - tip_down) > 0.2
+    _, _, ((tip_up0, _), (tip_down0, _)) = sweep(["plant.effects.friction=false"])
+    assert np.linalg.norm(tip_up0 - tip_down0) < 1e-5
+
+
+def test_a_small_cosserat_robustness_study_samples_the_material_and_is_chunk_independent() -> None:
+    """Four Cosserat robots drawing E, Poisson ratio, payload-rod stiffness and friction (the
+    cosserat entries of cr3's robustness section) reach each robot's rod, and a robot's
+    numbers do not depend on the chunk it runs in."""
+    from fuzzydsl.experiments.batch_run import Study, make_plant, robot_config, run_chunk
+    from fuzzydsl.experiments.paths import TipPath
+
+    robot = load_robot(CR3, ["plant.model=cosserat"])
+    params = robot.robustness.for_model("cosserat")
+    keys = [p.key for p in params]
+    assert {"rod.backbone.youngs_modulus_gpa", "rod.backbone.poisson_ratio",
+            "rod.backbone.extra_bending_stiffness_nmm2", "plant.friction_coefficient"} <= set(keys)
+    t = np.linspace(0.0, 0.6, 7)
+    pos = np.stack([12.0 + 1.0 * np.sin(t / 0.6 * np.pi), 0.5 * t, np.full_like(t, 162.0)], -1)
+    z = np.zeros_like(t)
+    study = Study(robot, params, TipPath("arc", t, pos, z, z.copy(), "test arc"), "pcc", 5,
+                  None, "numpy", lead_in_s=0.6, settle_s=0.2)
+    whole = run_chunk(study, 0, 4)
+    part = run_chunk(study, 2, 4)
+    np.testing.assert_array_equal(whole.rmse_mm[2:], part.rmse_mm)
+    np.testing.assert_array_equal(whole.values[2:], part.values)
+    assert np.isfinite(whole.rmse_mm).all() and not whole.diverged.any()
+    # the sampled material is in each robot's rod: bending and shear stiffness differ
+    configs = [robot_config(study, v) for v in whole.values]
+    plant = make_plant(configs, 5, [0, 1, 2, 3])
+    e = whole.values[:, keys.index("rod.backbone.youngs_modulus_gpa")]
+    nu = whole.values[:, keys.index("rod.backbone.poisson_ratio")]
+    extra = whole.values[:, keys.index("rod.backbone.extra_bending_stiffness_nmm2")]
+    mu = whole.values[:, keys.index("plant.friction_coefficient")]
+    inertia = configs[0].rod.backbone.second_moment_mm4
+    area = configs[0].rod.backbone.area_mm2
+    np.testing.assert_allclose(plant._bkbt[:, 0, 0], e * 1e3 * inertia + extra, rtol=1e-12)
+    np.testing.assert_allclose(plant._bkse[:, 0, 0], e * 1e3 / (2 * (1 + nu)) * area,
+                               rtol=1e-12)
+    np.testing.assert_allclose(plant.params.friction, mu)
+    assert np.ptp(e) > 1.0 and np.ptp(extra) > 1.0
