@@ -43,6 +43,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+# Every kernel is compiled with error_model="numpy": a division by zero gives inf/nan, which
+# the finiteness checks turn into a failed integration (reported as not converged), never a
+# ZeroDivisionError out of the solver.
+
 #: Newton on the stage strains (dimensionless v, u in 1/mm) stops when the update is below
 #: this; the error left is then of its square (quadratic convergence), ~1e-12.
 STRAIN_TOL = 1e-6
@@ -53,7 +57,7 @@ SLACK_SMOOTHING_MM = 1e-5
 LINE_SEARCH_HALVINGS = 16
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve6(a: np.ndarray, b: np.ndarray) -> bool:
     """Gaussian elimination with partial pivoting, in place; the solution overwrites ``b``."""
     n = b.shape[0]
@@ -89,7 +93,7 @@ def _solve6(a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _strains(nb: np.ndarray, mb: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
              tau: np.ndarray, r: np.ndarray, vu: np.ndarray) -> bool:
     """Solve the stage equations for ``vu = [v, u]`` (in place, starting from its value)."""
@@ -177,7 +181,7 @@ def _strains(nb: np.ndarray, mb: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _deriv(y: np.ndarray, n: np.ndarray, kse: np.ndarray, kbt: np.ndarray, tau: np.ndarray,
            act: np.ndarray, r: np.ndarray, vu: np.ndarray, dy: np.ndarray) -> bool:
     """``dy/ds`` of ``y = [p(3), R(9, rows), m(3), ell(nt), psi]`` (vu updated in place)."""
@@ -216,7 +220,7 @@ def _deriv(y: np.ndarray, n: np.ndarray, kse: np.ndarray, kbt: np.ndarray, tau: 
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
               nstart: np.ndarray, w: np.ndarray, tau0: np.ndarray, musig: np.ndarray,
               act: np.ndarray, r: np.ndarray, vu: np.ndarray, rec: np.ndarray,
@@ -286,7 +290,7 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _tensions(tau0: np.ndarray, musig: np.ndarray, psi: float, act: np.ndarray,
               out: np.ndarray) -> None:
     """Local tensions at wrap angle ``psi`` (capstan: ``tau0 exp(-mu sigma psi)``)."""
@@ -299,7 +303,7 @@ def _tensions(tau0: np.ndarray, musig: np.ndarray, psi: float, act: np.ndarray,
             out[i] = tau0[i] * np.exp(-musig[i] * psi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _loads(h: np.ndarray, w: np.ndarray, fpt: np.ndarray, ftip: np.ndarray,
            nstart: np.ndarray) -> None:
     """``nstart[j]`` = tip force + every weight distal of the start of step ``j``."""
@@ -311,7 +315,7 @@ def _loads(h: np.ndarray, w: np.ndarray, fpt: np.ndarray, ftip: np.ndarray,
         acc = acc + fpt[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _softplus(e: float) -> float:
     """``max(e, 0)`` rounded over :data:`SLACK_SMOOTHING_MM`: a cable's stretch that carries
     tension. The kink of the exact law stalls Newton when a cable goes slack; rounded it
@@ -322,7 +326,7 @@ def _softplus(e: float) -> float:
     return SLACK_SMOOTHING_MM * np.log1p(np.exp(z))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
               kbt: np.ndarray, nstart: np.ndarray, w: np.ndarray, tau_motor: np.ndarray,
               musig: np.ndarray, route: np.ndarray, act: np.ndarray, r: np.ndarray,
@@ -347,7 +351,7 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
               h: np.ndarray, kse: np.ndarray, kbt: np.ndarray, w: np.ndarray,
               fpt: np.ndarray, ftip: np.ndarray, ltip: np.ndarray, tau_motor: np.ndarray,
@@ -468,7 +472,7 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     return status, evals, fnorm
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.ndarray,
                 has_older: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
                 mpl: np.ndarray, node_mass: np.ndarray, gravity: np.ndarray,

@@ -71,12 +71,14 @@ def test_equal_tensions_only_compress_axially(demo) -> None:
     assert sol.tip_position[2] < 400.0 - 1e-3
 
 
-def test_equilibrium_residuals_vanish(demo) -> None:
-    """Rod-only wrench from the strains at every node vs a free-body balance of the distal part."""
+@pytest.mark.parametrize("mu,sliding", [(0.0, 1.0), (0.3, 1.0), (0.3, -0.5)])
+def test_equilibrium_residuals_vanish(demo, mu: float, sliding: float) -> None:
+    """Rod-only wrench from the strains at every node vs a free-body balance of the distal part
+    (with friction the local tensions vary along the rod; the balance must still close)."""
     _, model = demo
     f_tip = np.array([0.2, -0.3, 0.1])
-    tau = np.array([2.0, 0.0, 1.0, 0.0, 1.5, 0.0])
-    sol = RodSolver(model).solve_tensions(tau, tip_force=f_tip)
+    sol = RodSolver(model).solve_tensions([2.0, 0.0, 1.0, 0.0, 1.5, 0.0], tip_force=f_tip,
+                                          friction=mu, sliding=sliding, routing_wrap_rad=0.5)
     assert sol.converged
     kse, kbt = model.kse[0], model.kbt[0]
     tip = sol.tip_position
@@ -88,6 +90,7 @@ def test_equilibrium_residuals_vanish(demo) -> None:
         step = max(node - 1, 0)  # recorded node strains belong to the step ending there
         act = model.act[step] > 0
         n_tot, m_tot = n_rod.copy(), m_rod.copy()
+        tau = sol.rod_tensions[node]
         for i in np.flatnonzero(act):
             q = v + np.cross(u, model.r[i])
             t = rot @ q / np.linalg.norm(q)

@@ -180,11 +180,11 @@ def test_a_small_cosserat_robustness_study_samples_the_material_and_is_chunk_ind
     keys = [p.key for p in params]
     assert {"rod.backbone.youngs_modulus_gpa", "rod.backbone.poisson_ratio",
             "rod.backbone.extra_bending_stiffness_nmm2", "plant.friction_coefficient"} <= set(keys)
-    t = np.linspace(0.0, 0.6, 7)
-    pos = np.stack([12.0 + 1.0 * np.sin(t / 0.6 * np.pi), 0.5 * t, np.full_like(t, 162.0)], -1)
+    t = np.linspace(0.0, 0.4, 5)
+    pos = np.stack([12.0 + 1.0 * np.sin(t / 0.4 * np.pi), 0.5 * t, np.full_like(t, 162.0)], -1)
     z = np.zeros_like(t)
     study = Study(robot, params, TipPath("arc", t, pos, z, z.copy(), "test arc"), "pcc", 5,
-                  None, "numpy", lead_in_s=0.6, settle_s=0.2)
+                  None, "numpy", lead_in_s=0.4, settle_s=0.1)
     whole = run_chunk(study, 0, 4)
     part = run_chunk(study, 2, 4)
     np.testing.assert_array_equal(whole.rmse_mm[2:], part.rmse_mm)
@@ -204,3 +204,18 @@ def test_a_small_cosserat_robustness_study_samples_the_material_and_is_chunk_ind
                                rtol=1e-12)
     np.testing.assert_allclose(plant.params.friction, mu)
     assert np.ptp(e) > 1.0 and np.ptp(extra) > 1.0
+
+
+def test_a_heavy_sideways_load_is_solved_by_continuation_or_reported_diverged() -> None:
+    """Hanging 200 g sideways on the straight rod in one step needs the load continuation
+    (and the rounded slack law: cables go slack on the way); 3 kg is beyond what the solver
+    reaches: that robot is reported diverged, the other robot of the batch goes on."""
+    side = QUIET + ["plant.gravity_direction=[1.0, 0.0, 0.0]"]
+    light = load_robot(CR3, side + ["plant.tip_load.payload_kg=0.2"])
+    heavy = load_robot(CR3, side + ["plant.tip_load.payload_kg=3.0"])
+    plant = Plant([light, heavy])
+    _, st = plant.reset()
+    assert st.diverged.tolist() == [False, True]
+    assert st.tip_position_mm[0, 0] > 40.0           # 200 g pull the tip far towards +X
+    assert np.isnan(st.tip_position_mm[1]).all()
+    assert (st.tension_n[0] >= 0).all() and st.slack[0].any()
