@@ -30,9 +30,10 @@ Array = NDArray[np.float64]
 MOMENT_TOL = 1e-8
 STRETCH_TOL_MM = 1e-7
 MAX_ITER = 40
-#: A cable whose solved tension is below this is slack (the tension unknown is converged to
-#: ``k * STRETCH_TOL_MM`` of zero).
-SLACK_TOL_N = 1e-5
+#: A cable whose solved tension is below this is slack and reported as carrying exactly 0:
+#: the rounded cable law (cosserat_kernel.SLACK_SMOOTHING_MM) leaves a slack cable about
+#: ``0.69 k * 1e-5 mm`` (1e-4 N at 15 N/mm), far below this and far below any working tension.
+SLACK_TOL_N = 1e-3
 #: A failed solve is retried by walking from the last solved loads (or the unloaded rod) to
 #: the new ones in adaptive steps (doubled after a success, halved after a failure), down to
 #: this fraction of the way and at most CONTINUATION_TRIES solves.

@@ -30,7 +30,10 @@ Shooting: unknowns ``x = [m(0), (tensions)]``; Newton with a finite-difference J
 kept between calls and Broyden-updated (warm start: a slowly moving robot needs 1-3 rod
 integrations per step). In displacement mode the motor tensions are unknowns too, with the
 residual :math:`\tau_i - k_i[\ell_i - \ell_{0,i} - y_i + e_{pre,i}]_+` (slack cables carry
-nothing).
+nothing; the kink of :math:`[\cdot]_+` is rounded over 1e-5 mm, :func:`_softplus`, or Newton
+stalls whenever a cable goes slack). Steps are damped on the scaled sum of squares of the
+residual; a load the solve cannot reach at once is walked to by load continuation
+(:class:`~fuzzydsl.sim.cosserat.RodSolver`).
 
 Friction: the local tension is :math:`\tau_i(s) = \tau_{0,i} e^{-\mu\sigma_i\psi(s)}` with
 the wrap angle :math:`\psi' = |(u_x, u_y)|` integrated as one more state, so the capstan
