@@ -373,3 +373,45 @@ def test_statics_cli_friction_branches(tmp_path, capsys) -> None:
                "--friction-mu", "-0.1"])
     assert rc != 0
     assert "--friction-mu" in capsys.readouterr().err
+
+
+def test_energy_reciprocity_of_the_frictionless_rod(demo) -> None:
+    """Without friction the statics derive from a potential, Pi = U_rod + sum tau_i l_i -
+    F . p_tip (a constant tension stores tau l; l_i the tendon's path length). Its minimum
+    Pi*(tau, F) has dPi*/dtau_i = l_i and dPi*/dF = -p_tip, so the mixed second derivatives
+    agree (Maxwell-Betti): dl_i/dtau_j = dl_j/dtau_i and dl_i/dF_k = -dp_k/dtau_i. With friction
+    the tendon load is not conservative and the symmetry breaks."""
+    _, model = demo
+    tau0 = np.array([2.0, 0.5, 1.0, 0.3, 1.5, 0.4])
+    f0 = np.array([0.2, -0.3, 0.1])
+    anchors = model.section_end_nodes[model.tendon_end_section]
+    h = 1e-3
+
+    solvers = {0.0: RodSolver(model), 0.3: RodSolver(model)}   # warm-started nearby solves
+
+    def solve(tau, f, mu=0.0):
+        sol = solvers[mu].solve_tensions(tau, tip_force=f, friction=mu, sliding=1.0)
+        assert sol.converged
+        return sol.path_lengths[anchors, np.arange(6)], sol.tip_position
+
+    def derivatives(mu):
+        dl_dtau = np.zeros((6, 6))
+        dp_dtau = np.zeros((3, 6))
+        for j in range(6):
+            e = np.zeros(6)
+            e[j] = h
+            (lp, pp), (lm, pm) = solve(tau0 + e, f0, mu), solve(tau0 - e, f0, mu)
+            dl_dtau[:, j], dp_dtau[:, j] = (lp - lm) / (2 * h), (pp - pm) / (2 * h)
+        dl_df = np.zeros((6, 3))
+        for k in range(3):
+            e = np.zeros(3)
+            e[k] = h
+            dl_df[:, k] = (solve(tau0, f0 + e, mu)[0] - solve(tau0, f0 - e, mu)[0]) / (2 * h)
+        return dl_dtau, dp_dtau, dl_df
+
+    dl_dtau, dp_dtau, dl_df = derivatives(0.0)
+    assert np.abs(dl_dtau).max() > 0.5                  # mm/N: a real compliance
+    np.testing.assert_allclose(dl_dtau, dl_dtau.T, atol=2e-4 * np.abs(dl_dtau).max())
+    np.testing.assert_allclose(dl_df, -dp_dtau.T, atol=2e-4 * np.abs(dp_dtau).max())
+    fric = derivatives(0.3)[0]
+    assert np.abs(fric - fric.T).max() > 100 * 2e-4 * np.abs(fric).max()
