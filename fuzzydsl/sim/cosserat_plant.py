@@ -223,10 +223,14 @@ class CosseratPlant(PlantBase):
         return ends, rots, sec_rots, tension, psi_end
 
     def _solve_rows(self, mass: Array, rows: NDArray[np.bool_], ends: Array, rots: Array,
-                    sec_rots: Array, tension: Array, psi_end: Array) -> None:
-        """Per-robot path (robots on different grids): solve ``rows``, fill the outputs."""
+                    sec_rots: Array, tension: Array, psi_end: Array, again: bool) -> None:
+        """Per-robot path (robots on different grids): solve ``rows``, fill the outputs;
+        ``again``: a friction correction of this step's solve (no second extrapolation)."""
         for b in np.flatnonzero(rows):
+            older = self.solvers[b]._x_older.pop(True, None) if again else None
             sol = self._solve_one(b, mass[b])
+            if older is not None and sol is not None:
+                self.solvers[b]._x_older[True] = older
             if sol is None:
                 ends[b] = rots[b] = sec_rots[b] = tension[b] = np.nan
                 continue
@@ -260,7 +264,7 @@ class CosseratPlant(PlantBase):
                     self._bx_older[rows], self._bhas_older[rows] = older[rows], has[rows]
                 ends, rots, sec_rots, tension, psi_end = self._batched_state()
             else:
-                self._solve_rows(mass, rows, ends, rots, sec_rots, tension, psi_end)
+                self._solve_rows(mass, rows, ends, rots, sec_rots, tension, psi_end, it > 0)
             if it == FRICTION_PASSES - 1:
                 break
             with np.errstate(invalid="ignore"):
