@@ -109,10 +109,21 @@ def main() -> None:
     same = dd["per_robot_rmse_mm"] == data["per_robot_rmse_mm"]
     print(f"Dask LocalCluster ({workers} workers, chunks of {dd['chunk']}): {t_dask:.1f} s "
           f"wall (+{setup:.1f} s to start the cluster), {dd['chunk_cpu_time_s']:.1f} s CPU in "
-          f"the workers; wall {t_dask / t_in:.2f}x the in-process run (target <= 1.5x), CPU "
+          f"the workers; wall {t_dask / t_in:.2f}x the in-process run (target <= 1.5x; "
+          f"{(t_dask + setup) / t_in:.2f}x with the start-up), CPU "
           f"{dd['chunk_cpu_time_s'] / data['chunk_cpu_time_s']:.2f}x; identical per-robot "
           f"RMSE: {'yes' if same else 'NO'}; load average {os.getloadavg()[0]:.1f}")
+    if _autogroup() and os.getloadavg()[0] > workers:
+        print("  note: the kernel shares CPU between sessions (sched_autogroup), so on a busy "
+              "machine the cluster's workers together get one session's share, as the "
+              "in-process run does: the wall ratio then tends to the CPU ratio")
 
+
+def _autogroup() -> bool:
+    try:
+        return Path("/proc/sys/kernel/sched_autogroup_enabled").read_text().strip() == "1"
+    except OSError:
+        return False
 
 if __name__ == "__main__":
     main()

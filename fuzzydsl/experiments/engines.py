@@ -41,6 +41,33 @@ class InProcess:
         """Nothing to release."""
 
 
+#: Every thread pool of a worker process limited to one thread: a worker runs one chunk at a
+#: time on one core, and BLAS or numba threads of its own would fight the other workers.
+ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS",
+                                     "OPENBLAS_NUM_THREADS", "NUMEXPR_NUM_THREADS",
+                                     "NUMBA_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")}
+#: Configuration of the LocalCluster's processes. A chunk holds the GIL for minutes, and each
+#: wake-up of a worker's housekeeping threads takes it from the chunk: the statistical
+#: profiler (every 10 ms by default), the event-loop health tick (20 ms), the memory monitor
+#: (100 ms) and the system monitor (500 ms). The profiler is off and the rest run a few
+#: times a second at most (measured: ~12 % of a worker's CPU time with the defaults).
+LOCAL_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.tick.limit": "60s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
+def _warm_up() -> None:
+    """Import what a chunk needs once, while the cluster starts (not in the first chunk)."""
+    import fuzzydsl.control.flc  # noqa: F401
+    import fuzzydsl.control.pcc  # noqa: F401
+    import fuzzydsl.experiments.path_following  # noqa: F401
+    import fuzzydsl.sim  # noqa: F401
+
+
 class DaskEngine:
     """Submit the chunks to a Dask cluster: ``address`` ``local`` starts a ``LocalCluster`` of
     ``workers`` single-threaded processes (default: one per core), anything else is the
@@ -48,6 +75,7 @@ class DaskEngine:
 
     def __init__(self, address: str, workers: int | None = None) -> None:
         try:
+            import dask
             from dask.distributed import Client, LocalCluster
         except ImportError:
             raise FzError("--dask needs dask.distributed, which is not installed", Span("--dask"),
@@ -55,9 +83,20 @@ class DaskEngine:
         self._cluster = None
         if address == "local":
             n = workers or os.cpu_count() or 1
-            self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                         dashboard_address=None, silence_logs=logging.ERROR)
+            environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+            # Dask's default 64 KiB malloc trim threshold hands a chunk's per-step arrays back
+            # to the OS after every step, to fault them in again on the next (measured: 6x
+            # the page faults of the same chunk in process, ~9 % of its CPU time)
+            environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+            with dask.config.set({**LOCAL_CONFIG,
+                                  "distributed.nanny.pre-spawn-environ": environ | ONE_THREAD}):
+                # ":0": no fixed HTTP port, so no "port 8787 in use" warning beside another
+                # cluster (without bokeh there is no dashboard on it anyway)
+                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1,
+                                             processes=True, dashboard_address=":0",
+                                             silence_logs=logging.ERROR)
             self.client = Client(self._cluster)
+            self.client.run(_warm_up)
             self.name = f"dask LocalCluster ({n} workers)"
         else:
             if "://" not in address:
