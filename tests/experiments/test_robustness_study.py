@@ -283,3 +283,61 @@ def test_command_errors_are_clear(args: list[str], message: str,
                  "--no-progress", *args])
     assert code == 1
     assert message in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------- memory
+def test_a_long_run_holds_no_per_robot_trace() -> None:
+    """Memory traced after each chunk stays flat: results stream in and only per-robot scalars
+    stay (a trace of the shortest path would be ~1.5 kB per robot, 25 kB per chunk)."""
+    import tracemalloc
+
+    from fuzzydsl.experiments.engines import InProcess
+
+    held: list[int] = []
+
+    class Probe(InProcess):
+        def map(self, study, chunks, progress=None):  # type: ignore[no-untyped-def]
+            for res in super().map(study, chunks, progress):
+                yield res
+                held.append(tracemalloc.get_traced_memory()[0])  # after the caller stored it
+
+    robot = load_robot(CR3)
+    t = np.array([0.0, 0.3])
+    path = TipPath("p", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]), np.zeros(2),
+                   np.zeros(2))
+    tracemalloc.start()
+    try:
+        data, worst = rb.run_robustness(robot, path, "pcc", robots=16 * 9, chunk=16,
+                                        engine=Probe(), lead_in_s=0.2, settle_s=0.0,
+                                        worst_trace=False)
+    finally:
+        tracemalloc.stop()
+    assert worst is None and data["chunks"] == 9 and len(held) == 9
+    assert np.isfinite(data["per_robot_rmse_mm"]).all()
+    grown = held[-1] - held[1]  # after the first chunk's one-off allocations (caches, kernels)
+    per_robot = grown / (16 * 7)
+    assert per_robot < 200, f"{grown} bytes kept over 7 chunks"
+
+
+# ----------------------------------------------------------------- the C backend
+def test_c_backend_study_matches_numpy_and_its_own_chunks() -> None:
+    """``--backend c``: every chunk builds the generated C evaluator; the per-robot numbers
+    equal the NumPy backend's within the C tolerance (the evaluators differ in the last bits,
+    which the controller's 1 nm motor resolution absorbs) and do not depend on the chunks."""
+    import shutil
+    from dataclasses import replace
+
+    from fuzzydsl.experiments.batch_run import _evaluator
+
+    if shutil.which("cc") is None and shutil.which("gcc") is None:
+        pytest.skip("no C compiler")
+    st_c = replace(study("flc"), backend="c")
+    n = 3
+    c_whole = _fields([run_chunk(st_c, 0, n)])
+    assert type(_evaluator(st_c.rules_text, "c")).__module__.startswith("fuzzydsl.backends.c")
+    _assert_same(c_whole, _fields([run_chunk(st_c, 0, 1), run_chunk(st_c, 1, n)]))
+    numpy_whole = _fields([run_chunk(study("flc"), 0, n)])
+    assert np.isfinite(c_whole["rmse_mm"]).all()
+    assert np.abs(c_whole["rmse_mm"] - numpy_whole["rmse_mm"]).max() < 1e-6
+    assert np.abs(c_whole["max_error_mm"] - numpy_whole["max_error_mm"]).max() < 1e-6
+    assert np.array_equal(c_whole["values"], numpy_whole["values"])
