@@ -286,37 +286,60 @@ def test_command_errors_are_clear(args: list[str], message: str,
 
 
 # ----------------------------------------------------------------- memory
-def test_a_long_run_holds_no_per_robot_trace() -> None:
-    """Memory traced after each chunk stays flat: results stream in and only per-robot scalars
-    stay (a trace of the shortest path would be ~1.5 kB per robot, 25 kB per chunk)."""
-    import tracemalloc
+def _tiny_path(duration_s: float) -> TipPath:
+    t = np.array([0.0, duration_s])
+    return TipPath("p", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]), np.zeros(2),
+                   np.zeros(2))
+
+
+def test_a_long_run_keeps_no_chunk_result_or_trace() -> None:
+    """Results stream in: every chunk's result is released once its per-robot scalars are
+    stored, and none carries a time series (only the worst robot's rerun does)."""
+    import gc
+    import weakref
 
     from fuzzydsl.experiments.engines import InProcess
 
-    held: list[int] = []
+    seen: list[weakref.ref] = []
+    traces: list[bool] = []
 
     class Probe(InProcess):
         def map(self, study, chunks, progress=None):  # type: ignore[no-untyped-def]
             for res in super().map(study, chunks, progress):
+                seen.append(weakref.ref(res))
+                traces.append(res.trace is not None)
                 yield res
-                held.append(tracemalloc.get_traced_memory()[0])  # after the caller stored it
+
+    data, worst = rb.run_robustness(load_robot(CR3), _tiny_path(0.1), "pcc", robots=12,
+                                    chunk=2, engine=Probe(), lead_in_s=0.1, settle_s=0.0)
+    gc.collect()
+    assert len(seen) == data["chunks"] == 6 and not any(traces)
+    assert [r() for r in seen] == [None] * 6
+    assert worst is not None and worst.trace is not None
+
+
+def test_a_chunk_keeps_nothing_per_step() -> None:
+    """The memory a chunk leaves behind, its result included, is the same for a path five
+    times as long: nothing is kept per robot per period (a time series of the 16 robots
+    would add 16 x 24 B a period, 31 kB here)."""
+    import tracemalloc
 
     robot = load_robot(CR3)
-    t = np.array([0.0, 0.3])
-    path = TipPath("p", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]), np.zeros(2),
-                   np.zeros(2))
-    tracemalloc.start()
-    try:
-        data, worst = rb.run_robustness(robot, path, "pcc", robots=16 * 9, chunk=16,
-                                        engine=Probe(), lead_in_s=0.2, settle_s=0.0,
-                                        worst_trace=False)
-    finally:
-        tracemalloc.stop()
-    assert worst is None and data["chunks"] == 9 and len(held) == 9
-    assert np.isfinite(data["per_robot_rmse_mm"]).all()
-    grown = held[-1] - held[1]  # after the first chunk's one-off allocations (caches, kernels)
-    per_robot = grown / (16 * 7)
-    assert per_robot < 200, f"{grown} bytes kept over 7 chunks"
+    params = robot.robustness.for_model("pcc")
+    held = []
+    for duration in (0.2, 1.0):
+        st = Study(robot, params, _tiny_path(duration), "pcc", 3, None, "numpy", 0.0, 0.0)
+        run_chunk(st, 0, 16)  # one-off allocations (caches) outside the measurement
+        tracemalloc.start()
+        try:
+            res = run_chunk(st, 0, 16)
+            held.append(tracemalloc.get_traced_memory()[0])  # with the result alive
+        finally:
+            tracemalloc.stop()
+        assert res.trace is None
+        assert res.steps == round(duration / robot.controller.period_s) + 1
+        del res
+    assert abs(held[1] - held[0]) < 8192, held
 
 
 # ----------------------------------------------------------------- the C backend
