@@ -10,7 +10,9 @@ Run: ``python benchmarks/bench_robustness.py [--robots 1000] [--controller flc] 
 3. the same study on a Dask ``LocalCluster`` with one worker per core, against the in-process
    run on the same cores (target: within 1.5x), and whether both gave identical numbers.
 
-``--quick`` shortens the dual loop to its first 6 s (for a smoke run).
+``--quick`` shortens the dual loop to its first 6 s (for a smoke run). ``--memory N`` instead
+runs N robots (e.g. 100,000) in chunks of 1,000 on a 0.1 s path and prints the resident memory
+after chunks 1, 2, 5, 10, ... and the peak: flat when results stream in per chunk.
 """
 
 from __future__ import annotations
@@ -61,8 +63,13 @@ def main() -> None:
     ap.add_argument("--controller", default="flc", choices=("flc", "pcc"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-dask", action="store_true")
+    ap.add_argument("--memory", type=int, metavar="N",
+                    help="only the memory run: N robots in chunks of 1,000 on a short path")
     args = ap.parse_args()
     robot = load_robot(args.robot)
+    if args.memory:
+        memory_run(robot, args.memory, args.controller)
+        return
     print(f"plant-steps per second ({robot.name}, sampled robots, per-robot streams)")
     models = {"pcc": robot}
     try:
@@ -117,6 +124,53 @@ def main() -> None:
         print("  note: the kernel shares CPU between sessions (sched_autogroup), so on a busy "
               "machine the cluster's workers together get one session's share, as the "
               "in-process run does: the wall ratio then tends to the CPU ratio")
+
+
+def _rss_mb() -> float:
+    """Resident memory of this process now (Linux /proc; else the peak so far)."""
+    try:
+        pages = int(Path("/proc/self/statm").read_text().split()[1])
+        return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except (OSError, ValueError):
+        return _peak_mb()
+
+
+def _peak_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kB on Linux
+
+
+def memory_run(robot, n: int, controller: str) -> None:
+    """N robots on a 0.1 s path (lead-in 0.1 s): resident memory after each chunk."""
+    import numpy as np
+
+    from fuzzydsl.experiments.engines import InProcess
+
+    rss: list[float] = []
+
+    class Probe(InProcess):
+        def map(self, study, chunks, progress=None):
+            for res in super().map(study, chunks, progress):
+                yield res
+                rss.append(_rss_mb())
+
+    t = np.array([0.0, 0.1])
+    path = TipPath("short", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]),
+                   np.zeros(2), np.zeros(2), "0.1 s arc")
+    before = _rss_mb()
+    start, cpu = time.perf_counter(), time.process_time()
+    data, _ = run_robustness(robot, path, controller, n, chunk=1000, engine=Probe(),
+                             lead_in_s=0.1, settle_s=0.0, worst_trace=False)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    marks = sorted({k for k in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000) if k <= len(rss)}
+                   | {len(rss)})
+    print(f"{n:,} robots, {controller.upper()}, {data['chunks']} chunks of {data['chunk']} "
+          f"({data['steps_per_robot']} periods each): {wall:.0f} s wall, {cpu:.0f} s CPU; "
+          f"resident memory {before:.0f} MB before the study")
+    print("  after chunk " + ", ".join(f"{k}: {rss[k - 1]:.0f} MB" for k in marks)
+          + f"; peak {_peak_mb():.0f} MB; growth from chunk 2 to the last "
+          f"{rss[-1] - rss[min(1, len(rss) - 1)]:+.1f} MB")
 
 
 def _autogroup() -> bool:

@@ -235,8 +235,9 @@ def _bar(robots: int, path: TipPath, robot: RobotConfig, lead_in_s: float, settl
     from fuzzydsl.experiments.path_following import targets
 
     steps = len(targets(robot, path, lead_in_s, settle_s)[0])
+    # disable=None: no bar when stderr is not a terminal (a log file, a pipe, CI)
     return tqdm(total=robots * steps, unit="plant-step", unit_scale=True, file=sys.stderr,
-                mininterval=1.0, desc="robustness", dynamic_ncols=True)
+                mininterval=1.0, desc="robustness", dynamic_ncols=True, disable=None)
 
 
 # ----------------------------------------------------------------- command line

@@ -3,6 +3,7 @@ in process, chunked and on a Dask LocalCluster, the statistics, the command."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import subprocess
@@ -255,7 +256,7 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     assert code == 0
     captured = capsys.readouterr()
     assert "RMSE median" in captured.out and "Spearman" in captured.out
-    assert "plant-step" in captured.err  # the progress bar
+    assert "plant-step" not in captured.err  # no progress bar: stderr is not a terminal
     data = json.loads(out.read_text())
     assert data["robots"] == 3 and data["chunk"] == 2 and data["failure_rmse_mm"] == 0.8
     assert set(data["rmse_mm"]) == {"median", "p95", "max", "mean"}
@@ -267,6 +268,28 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     assert {r["parameter"] for r in data["sensitivity"]["table"]} >= {"backlash", "tip_mass"}
     assert data["worst"]["index"] == int(np.argmax(rm))
     assert png.stat().st_size > 10_000
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_on_a_terminal_stderr(tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    from fuzzydsl.cli.main import main
+
+    args = ["experiment", "robustness", "--robot", str(CR3), "--robots", "2", "--path",
+            str(_csv(tmp_path)), "--controller", "pcc", "--lead-in", "0", "--settle", "0.1"]
+    shown = {}
+    for flag in ([], ["--no-progress"]):
+        err = _Terminal()
+        monkeypatch.setattr(sys, "stderr", err)
+        assert main(args + flag) == 0
+        shown[bool(flag)] = err.getvalue()
+    assert "robustness" in shown[False] and "plant-step" in shown[False]
+    assert "100%" in shown[False]  # closed at the end, every step counted
+    assert shown[True] == ""
 
 
 @pytest.mark.parametrize("args, message", [
