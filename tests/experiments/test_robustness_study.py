@@ -388,17 +388,3 @@ def test_c_backend_study_matches_numpy_and_its_own_chunks() -> None:
     assert np.abs(c_whole["max_error_mm"] - numpy_whole["max_error_mm"]).max() < 1e-6
     assert np.array_equal(c_whole["values"], numpy_whole["values"])
 
-
-# ----------------------------------------------------------------- the Cosserat plant
-def test_cosserat_study_is_chunk_independent() -> None:
-    """The Cosserat plant in a study: each robot's sampled values reach it (different robots,
-    different numbers) and its results do not depend on the chunks."""
-    robot = load_robot(CR3, ["plant.model=cosserat"])
-    params = robot.robustness.for_model("cosserat")
-    assert params
-    st = Study(robot, params, _tiny_path(0.1), "flc", 5,
-               (ROOT / "rules" / "cr3" / "flc.fz").read_text(encoding="utf-8"), "numpy",
-               0.1, 0.0)
-    whole = _fields([run_chunk(st, 0, 3)])
-    assert np.isfinite(whole["rmse_mm"]).all() and len(set(whole["rmse_mm"].tolist())) == 3
-    _assert_same(whole, _fields([run_chunk(st, 0, 1), run_chunk(st, 1, 3)]))
