@@ -123,7 +123,7 @@ def main() -> None:
     if _autogroup() and os.getloadavg()[0] > workers:
         print("  note: the kernel shares CPU between sessions (sched_autogroup), so on a busy "
               "machine the cluster's workers together get one session's share, as the "
-              "in-process run does: the wall ratio then tends to the CPU ratio")
+              "in-process run does: the wall ratio can then approach the CPU ratio")
 
 
 def _rss_mb() -> float:
