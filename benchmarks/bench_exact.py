@@ -45,7 +45,8 @@ def main(argv: list[str] | None = None) -> int:
     width = np.array([o.maximum - o.minimum for o in base.outputs])
     diff = np.max(np.abs(outs["exact"] - outs["sampled (201)"]) / width)
     print(f"outputs: exact vs sampled differ by at most {diff:.3g} of the range")
-    robot = load_robot(str(REPO_ROBOT))
+    # the fast PCC plant: the comparison is of two defuzzifications, not of plants
+    robot = load_robot(str(REPO_ROBOT), ["plant.model=pcc"])
     for spec in args.paths.split(","):
         path = get_path(spec)
         rmse = {}

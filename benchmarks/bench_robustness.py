@@ -62,7 +62,9 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-dask", action="store_true")
     args = ap.parse_args()
-    robot = load_robot(args.robot)
+    # the PCC plant (rows named "pcc", and the 1000-robot target); cr3.yaml defaults to the
+    # Cosserat plant, measured in its own rows below
+    robot = load_robot(args.robot, ["plant.model=pcc"])
     print(f"plant-steps per second ({robot.name}, sampled robots, per-robot streams)")
     models = {"pcc": robot}
     try:

@@ -68,9 +68,13 @@ controller:
   delta6_mm: -0.02
 
 plant:
-  # pcc: the constant-curvature plant (fast tier, sim/plant.py); cosserat: the Cosserat-rod
-  # plant (sim/cosserat_plant.py) with the rod below.
-  model: pcc
+  # cosserat: the Cosserat-rod plant (sim/cosserat_plant.py) with the rod below: the shape
+  # comes from mechanics, so the PCC baseline's model is not exact (issue 10; it meets the
+  # paper's FLC figures, README). pcc: the constant-curvature plant (sim/plant.py), ~50x
+  # faster: the fast tier (--set plant.model=pcc) for quick runs, tests and large studies.
+  # Keys that only one model reads: `effects.elasticity: false` (rigid cables) is PCC-only;
+  # the `rod:` section is read by cosserat only.
+  model: cosserat
   effects:
     elasticity: true
     friction: true

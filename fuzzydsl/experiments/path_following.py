@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -131,14 +132,24 @@ def targets(robot: RobotConfig, path: TipPath, lead_in_s: float, settle_s: float
     return t, pos, pitch, yaw
 
 
+def run_steps(robot: RobotConfig, path: TipPath, lead_in_s: float = 10.0,
+               settle_s: float = 5.0) -> int:
+    """Plant steps of one run (what a progress bar counts)."""
+    dt = robot.controller.period_s
+    return int(round((lead_in_s + settle_s) / dt)) + int(round(path.duration_s / dt))
+
+
 def run_path_following(
     robot: RobotConfig, path: TipPath, controller: str = "flc", seed: int = 0,
     disturbance: Disturbance | None = None, backend: str = "numpy",
     lead_in_s: float = 10.0, settle_s: float = 5.0, rules: str = str(DEFAULT_RULES),
     ctrl: FuzzyController | PccController | None = None,
+    progress: Callable[[int], Any] | None = None,
 ) -> RunResult:
-    """Run one controller along ``path`` on the simulated plant; see the module docstring."""
+    """Run one controller along ``path`` on the simulated plant; see the module docstring.
+    ``progress(n)`` is told every few dozen periods how many were simulated (a progress bar)."""
     from fuzzydsl.control.shape import category
+    from fuzzydsl.experiments.progress import STEP_PACKET
     from fuzzydsl.sim import Plant
 
     ctrl = ctrl if ctrl is not None else make_controller(controller, robot, backend, rules)
@@ -185,6 +196,10 @@ def run_path_following(
         cstate, motor = ctrl.step(cstate, fb, Target(pos_d[i], pitch_d[i], yaw_d[i]))
         meas, state = plant.step(motor[0], float(t[i + 1] - t0))
         record(i + 1)
+        if progress is not None and (i + 1) % STEP_PACKET == 0:
+            progress(STEP_PACKET)
+    if progress is not None and (n - 1) % STEP_PACKET:
+        progress((n - 1) % STEP_PACKET)
     wall = time.perf_counter() - start
     err = np.linalg.norm(actual - pos_d, axis=-1)
     res = RunResult(ctrl.name, path.name, t, pos_d, actual, measured, err, pitch, yaw,

@@ -21,12 +21,14 @@ from typing import Any
 
 from fuzzydsl.control.flc import FuzzyController
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.experiments import progress as prog
 from fuzzydsl.experiments.path_following import (
     DEFAULT_RULES,
     RunResult,
     parse_disturbance,
     result_json,
     run_path_following,
+    run_steps,
 )
 from fuzzydsl.robot.config import RobotConfig
 
@@ -54,9 +56,11 @@ def mismatch_overrides(robot: RobotConfig, factor: float = ROBUSTNESS_FACTOR) ->
 def run_table_v(
     robot_file: str, overrides: list[str], seed: int = 0, backend: str = "numpy",
     disturbance: str = "100g@20:10", rules: str = str(DEFAULT_RULES),
-    progress: Any = None, seeds: int = 1,
+    progress: prog.Progress | None = None, seeds: int = 1,
 ) -> tuple[dict[str, Any], dict[str, list[RunResult]], dict[str, list[RunResult]]]:
     """All runs; returns (JSON data, nominal runs per path, disturbance runs per load case).
+    ``progress`` (:class:`~fuzzydsl.experiments.progress.Progress`) is told each run and its
+    steps (:func:`total_steps` in all).
 
     With ``seeds > 1`` the Table V rows are repeated with seeds ``seed .. seed + seeds - 1``
     (sensor noise and hole errors) and their RMSE mean and standard deviation reported; the
@@ -69,12 +73,13 @@ def run_table_v(
 
     robot = load_robot(robot_file, overrides)
     dist = parse_disturbance(disturbance)
-    say = progress or (lambda _msg: None)
+    say = progress.run if progress is not None else (lambda _msg: None)
+    steps = progress.steps if progress is not None else None
     evaluator = load_evaluator(rules, backend)  # compiled once, shared by every FLC run
 
     def run(rob: RobotConfig, path: Any, ctrl: str, s: int, d: Any = None) -> RunResult:
         c = FuzzyController(rob, evaluator=evaluator) if ctrl == "flc" else None
-        return run_path_following(rob, path, ctrl, s, d, backend, ctrl=c)
+        return run_path_following(rob, path, ctrl, s, d, backend, ctrl=c, progress=steps)
 
     data: dict[str, Any] = {"robot_file": robot_file, "overrides": overrides, "seed": seed,
                             "seeds": seeds, "backend": backend, "table_v": []}
@@ -127,6 +132,15 @@ def run_table_v(
         entry["within_2x"] = entry["ratio"] is not None and entry["ratio"] <= 2.0
         data["robustness"]["runs"].append(entry)
     return data, nominal, disturbed
+
+
+def total_steps(robot: RobotConfig, seeds: int = 1) -> int:
+    """Plant steps of the whole table-v (for the progress bar): both controllers on both paths
+    (``seeds`` times), four disturbance runs and two mismatch runs."""
+    from fuzzydsl.experiments.paths import get_path
+
+    circle, dual = (run_steps(robot, get_path(n)) for n in ("circle", "dual-loop"))
+    return 2 * seeds * (circle + dual) + 4 * dual + circle + dual
 
 
 def _s(x: float | None) -> str:
@@ -196,20 +210,22 @@ def add_arguments(parser: Any) -> None:
     parser.add_argument("--seeds", type=int, default=1, metavar="N",
                         help="repeat the Table V rows with N seeds and report mean +- sd "
                              "(default 1)")
+    prog.add_argument(parser)
 
 
 def run(args: Any) -> int:
     """``fuzzydsl experiment table-v``."""
-    import sys
-
-    from fuzzydsl.cli.experiment import write_json
+    from fuzzydsl.cli.experiment import robot_from_args, write_json
 
     if args.seeds < 1:
         raise FzError("--seeds must be at least 1", Span("--seeds"))
-    data, nominal, disturbed = run_table_v(
-        args.robot, list(args.overrides), args.seed, args.backend, args.disturbance, args.rules,
-        progress=lambda msg: print(f"  running {msg} ...", file=sys.stderr, flush=True),
-        seeds=args.seeds)
+    robot = robot_from_args(args)  # bad input is reported before the bar starts
+    bar = prog.Progress(total_steps(robot, args.seeds),
+                            f"table-v ({robot.plant.model} plant)", not args.no_progress)
+    with bar:
+        data, nominal, disturbed = run_table_v(
+            args.robot, list(args.overrides), args.seed, args.backend, args.disturbance,
+            args.rules, progress=bar, seeds=args.seeds)
     print(format_report(data))
     write_json(args.json, data)
     if args.plot or args.fig12:

@@ -20,7 +20,8 @@ from fuzzydsl.errors import FzError
 from fuzzydsl.robot import kinematics, load_robot
 
 ROBOT_FILE = Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml"
-ROBOT = load_robot(ROBOT_FILE)
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+ROBOT = load_robot(ROBOT_FILE, ["plant.model=pcc"])
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,9 @@ from fuzzydsl.control.flc import Feedback, Target
 from fuzzydsl.control.pcc import PccController, full_bend, tip_axis
 from fuzzydsl.robot import kinematics, load_robot
 
-ROBOT = load_robot(Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml")
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+ROBOT = load_robot(Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml",
+                   ["plant.model=pcc"])
 
 
 def test_tip_axis_matches_the_plants_angles() -> None:

@@ -22,7 +22,9 @@ from fuzzydsl.control.shape import category
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.robot import kinematics, load_robot
 
-ROBOT = load_robot(Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml")
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+ROBOT = load_robot(Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml",
+                   ["plant.model=pcc"])
 GAINS = ROBOT.controller.gains
 # output variable -> (section, axis, gain of Eq. 8)
 OUTPUT_CABLE = {

@@ -50,7 +50,7 @@ def test_closed_loop_rmse_is_the_same_with_generated_c(overrides: list[str]) -> 
     The evaluators differ in the last bits; the play operators would amplify that into visibly
     different runs, which the controller's 1 nm motor resolution absorbs
     (``FlcSettings.motor_resolution_mm``). Without the play the loop is contracting anyway."""
-    robot = load_robot(ROBOT_FILE, overrides)
+    robot = load_robot(ROBOT_FILE, ["plant.model=pcc", *overrides])  # the fast plant
     runs = {}
     for backend, ev in (("c", c_evaluator()), ("numpy", None)):
         ctrl = FuzzyController(robot, evaluator=ev) if ev is not None else None

@@ -23,6 +23,9 @@ from fuzzydsl.sim.streams import KeyedNormals, generator
 
 ROOT = Path(__file__).resolve().parents[2]
 CR3 = ROOT / "robots" / "cr3.yaml"
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+FAST = ["plant.model=pcc"]
+FAST_ARGS = ["--robot", str(CR3), "--set", FAST[0]]
 
 
 def short_path(duration_s: float = 2.0) -> TipPath:
@@ -35,7 +38,7 @@ def short_path(duration_s: float = 2.0) -> TipPath:
 
 
 def study(controller: str = "flc", seed: int = 7) -> Study:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     rules = (ROOT / "rules" / "cr3" / "flc.fz").read_text(encoding="utf-8")
     return Study(robot, robot.robustness.for_model("pcc"), short_path(1.2), controller, seed,
                  rules if controller == "flc" else None, "numpy", lead_in_s=1.0, settle_s=0.3)
@@ -43,7 +46,7 @@ def study(controller: str = "flc", seed: int = 7) -> Study:
 
 # ----------------------------------------------------------------- the YAML section
 def test_cr3_samples_the_documented_parameters_within_their_ranges() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     params = robot.robustness.for_model("pcc")
     keys = {p.key for p in params}
     assert {"plant.cable_stiffness_n_per_mm", "plant.backlash_mm", "plant.friction_coefficient",
@@ -59,7 +62,7 @@ def test_cr3_samples_the_documented_parameters_within_their_ranges() -> None:
 
 
 def test_normal_parameter_is_truncated_to_its_range() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     p = SampledParameter("k", "plant.cable_stiffness_n_per_mm", (14.0, 15.5), "normal", sd=2.0)
     x = np.array([draw([p], robot, generator(0, i, 0))[0] for i in range(200)])
     assert x.min() >= 14.0 and x.max() <= 15.5
@@ -125,7 +128,7 @@ def test_keyed_normals_do_not_depend_on_the_batch() -> None:
 
 
 def test_plant_with_stream_keys_gives_each_robot_its_own_numbers() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     batch = Plant([robot] * 3, seed=2, stream_keys=[0, 1, 2], fast=False)
     alone = Plant([robot], seed=2, stream_keys=[1], fast=False)
     fast = Plant([robot], seed=2, stream_keys=[1])
@@ -201,7 +204,7 @@ def test_in_process_run_imports_no_dask() -> None:
         "from fuzzydsl.experiments.robustness import run_robustness\n"
         "t = np.array([0.0, 0.1]); p = np.array([[10.0, 0, 162], [10.0, 0.1, 162]])\n"
         "path = TipPath('p', t, p, np.zeros(2), np.zeros(2))\n"
-        f"r = load_robot({str(CR3)!r})\n"
+        f"r = load_robot({str(CR3)!r}, {FAST!r})\n"
         "data, _ = run_robustness(r, path, 'pcc', robots=2, lead_in_s=0.1, settle_s=0.0)\n"
         "assert len(data['per_robot_rmse_mm']) == 2\n"
         "print('dask' in sys.modules, 'distributed' in sys.modules)\n")
@@ -248,7 +251,7 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     from fuzzydsl.cli.main import main
 
     out, png = tmp_path / "r.json", tmp_path / "r.png"
-    code = main(["experiment", "robustness", "--robot", str(CR3), "--robots", "3",
+    code = main(["experiment", "robustness", *FAST_ARGS, "--robots", "3",
                  "--path", str(_csv(tmp_path)), "--controller", "pcc", "--lead-in", "0.5",
                  "--settle", "0.2", "--chunk", "2", "--seed", "4", "--json", str(out),
                  "--plot", str(png), "--fail-rmse", "0.8"])
@@ -279,7 +282,7 @@ def test_command_errors_are_clear(args: list[str], message: str,
                                   capsys: pytest.CaptureFixture) -> None:
     from fuzzydsl.cli.main import main
 
-    code = main(["experiment", "robustness", "--robot", str(CR3), "--path", "circle",
+    code = main(["experiment", "robustness", *FAST_ARGS, "--path", "circle",
                  "--no-progress", *args])
     assert code == 1
     assert message in capsys.readouterr().err

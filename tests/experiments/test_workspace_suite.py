@@ -20,7 +20,10 @@ from fuzzydsl.robot import kinematics, load_robot
 
 ROOT = Path(__file__).resolve().parents[2]
 ROBOT_FILE = ROOT / "robots" / "cr3.yaml"
-ROBOT = load_robot(ROBOT_FILE)
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+FAST = ["plant.model=pcc"]
+ROBOT = load_robot(ROBOT_FILE, FAST)
+FAST_ARGS = ["--robot", str(ROBOT_FILE), "--set", FAST[0]]
 
 
 @pytest.fixture(scope="module")
@@ -171,7 +174,7 @@ def test_path_suite_reports_a_csv_outside_the_workspace_before_the_run(
     rows = ["t,x,y,z,pitch,yaw"] + [f"{s:.1f},10,0,{160 - s:.2f},0,0" for s in np.arange(5.0)]
     csv.write_text("\n".join(rows) + "\n")
     out = tmp_path / "s.json"
-    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), "--paths", "",
+    code = main(["experiment", "path-suite", *FAST_ARGS, "--paths", "",
                  "--random", "0", "--path", str(csv), "--controllers", "flc",
                  "--json", str(out)])
     assert code == 0
@@ -193,7 +196,7 @@ def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     rows = ["t,x,y,z,pitch,yaw"] + [f"{s:.1f},10,0,{160 - s:.2f},0,0" for s in np.arange(6.0)]
     csv.write_text("\n".join(rows) + "\n")
     out, png = tmp_path / "s.json", tmp_path / "s.png"
-    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), "--random", "1",
+    code = main(["experiment", "path-suite", *FAST_ARGS, "--random", "1",
                  "--max-rho", "15", "--paths", "steps", "--path", str(csv),
                  "--controllers", "flc,pcc", "--json", str(out), "--plot", str(png)])
     assert code == 0
@@ -218,14 +221,14 @@ def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     (["--paths", "", "--random", "0"], "nothing to run"), (["--max-speed", "0"], "max-speed")])
 def test_path_suite_bad_options(argv: list[str], message: str,
                                 capsys: pytest.CaptureFixture) -> None:
-    code = main(["experiment", "path-suite", "--robot", str(ROBOT_FILE), *argv])
+    code = main(["experiment", "path-suite", *FAST_ARGS, *argv])
     err = capsys.readouterr().err
     assert code == 1 and message in err and "Traceback" not in err
 
 
 def test_configurations_command(tmp_path: Path) -> None:
     out, png = tmp_path / "c.json", tmp_path / "c.png"
-    assert main(["experiment", "configurations", "--robot", str(ROBOT_FILE), "--json",
+    assert main(["experiment", "configurations", *FAST_ARGS, "--json",
                  str(out), "--plot", str(png)]) == 0
     data = json.loads(out.read_text())
     a, b = data["configurations"]
@@ -259,7 +262,7 @@ def test_obstacles_parse_and_measure() -> None:
 @pytest.mark.slow
 def test_shape_selection_command(tmp_path: Path) -> None:
     out, png = tmp_path / "s.json", tmp_path / "s.png"
-    assert main(["experiment", "shape-selection", "--robot", str(ROBOT_FILE), "--json",
+    assert main(["experiment", "shape-selection", *FAST_ARGS, "--json",
                  str(out), "--plot", str(png)]) == 0
     data = json.loads(out.read_text())
     assert data["distinct_shapes"] >= 3
@@ -274,7 +277,7 @@ def test_shape_selection_scene_file_errors(tmp_path: Path, capsys: pytest.Captur
                                            ) -> None:
     bad = tmp_path / "scene.yaml"
     bad.write_text("obstacles: [{cube: [1, 2, 3]}]\n")
-    code = main(["experiment", "shape-selection", "--robot", str(ROBOT_FILE), "--scene",
+    code = main(["experiment", "shape-selection", *FAST_ARGS, "--scene",
                  str(bad)])
     err = capsys.readouterr().err
     assert code == 1 and "bad obstacle" in err and "Traceback" not in err

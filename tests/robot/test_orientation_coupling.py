@@ -18,7 +18,8 @@ from fuzzydsl.experiments.orientation_coupling import (
 from fuzzydsl.robot import load_robot
 
 CR3 = Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml"
-ROBOT = load_robot(CR3)
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+ROBOT = load_robot(CR3, ["plant.model=pcc"])
 
 
 def test_planar_sweeps_keep_the_orientation() -> None:

@@ -23,7 +23,8 @@ FULL = (True, True, True)
 
 
 def robot(*overrides: str):
-    return load_robot(CR3, list(overrides))
+    # these are the PCC plant's tests (cr3.yaml defaults to the Cosserat plant)
+    return load_robot(CR3, ["plant.model=pcc", *overrides])
 
 
 def only(*effects: str, extra: tuple[str, ...] = ()):
