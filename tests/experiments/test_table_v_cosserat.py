@@ -1,7 +1,8 @@
-"""A small Table V on the Cosserat-rod plant (both controllers' rows), sized for the default run:
-the first 6 s of the circle after a 3 s lead-in; the dual loop (whose start the FLC needs the
-full lead-in for) is ``slow``. The full table is ``fuzzydsl experiment table-v --set
-plant.model=cosserat`` (README)."""
+"""Table V on the Cosserat-rod plant (both controllers' rows), sized for the default run: the
+first 6 s of the circle after a 3 s lead-in, the first 8 s of the dual loop after a 5 s lead-in,
+and the 100 g impact during that piece of the dual loop. The full-length rows are ``slow``; the
+full table is ``fuzzydsl experiment table-v`` (README; ``plant.model: cosserat`` is cr3.yaml's
+default, pinned here all the same so that the test keeps its meaning)."""
 
 from __future__ import annotations
 
@@ -10,11 +11,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzydsl.experiments.path_following import run_path_following
+from fuzzydsl.experiments.path_following import (
+    RECOVERED_MM,
+    Disturbance,
+    RunResult,
+    run_path_following,
+)
 from fuzzydsl.experiments.paths import TipPath, get_path
 from fuzzydsl.robot import load_robot
 
 ROBOT_FILE = Path(__file__).resolve().parents[2] / "robots" / "cr3.yaml"
+COSSERAT = ["plant.model=cosserat"]
+#: the paper's FLC figures (Table V, hardware)
+PAPER_FLC_MM = {"circle": 0.28, "dual-loop": 0.54}
 
 
 def _first(path: TipPath, seconds: float) -> TipPath:
@@ -23,25 +32,46 @@ def _first(path: TipPath, seconds: float) -> TipPath:
                    path.yaw_deg[keep], path.description)
 
 
-def test_small_table_v_on_the_cosserat_plant() -> None:
-    _check("circle", 6.0, 3.0, 1.0)
-
-
-@pytest.mark.slow
-def test_dual_loop_table_v_rows_on_the_cosserat_plant() -> None:
-    _check("dual-loop", 20.0, 10.0, 5.0)
-
-
-def _check(name: str, seconds: float, lead_in: float, settle: float) -> None:
-    robot = load_robot(ROBOT_FILE, ["plant.model=cosserat"])
-    path = _first(get_path(name), seconds)
-    rows = {ctrl: run_path_following(robot, path, ctrl, seed=0, lead_in_s=lead_in,
-                                     settle_s=settle)
+def _rows(name: str, seconds: float | None, lead_in: float, settle: float,
+          disturbance: Disturbance | None = None) -> dict[str, RunResult]:
+    robot = load_robot(ROBOT_FILE, COSSERAT)
+    path = get_path(name) if seconds is None else _first(get_path(name), seconds)
+    return {ctrl: run_path_following(robot, path, ctrl, seed=0, disturbance=disturbance,
+                                     lead_in_s=lead_in, settle_s=settle)
             for ctrl in ("flc", "pcc")}
+
+
+def _check(name: str, seconds: float | None, lead_in: float, settle: float) -> None:
+    rows = _rows(name, seconds, lead_in, settle)
     for res in rows.values():
         assert not res.metrics["diverged"]
         assert np.isfinite(res.metrics["rmse_mm"])
     flc, pcc = rows["flc"].metrics["rmse_mm"], rows["pcc"].metrics["rmse_mm"]
-    # the paper's direction and its FLC figures (0.28 / 0.54 mm)
-    assert flc <= (0.28 if name == "circle" else 0.54)
+    # the paper's FLC figure and its direction: the FLC beats the model-based PCC baseline
+    assert flc <= PAPER_FLC_MM[name]
     assert flc < pcc
+
+
+def test_small_table_v_circle_rows_on_the_cosserat_plant() -> None:
+    _check("circle", 6.0, 3.0, 1.0)
+
+
+def test_small_table_v_dual_loop_rows_on_the_cosserat_plant() -> None:
+    _check("dual-loop", 8.0, 5.0, 1.0)
+
+
+def test_flc_recovers_from_the_100g_impact_while_loaded_on_the_cosserat_plant() -> None:
+    rows = _rows("dual-loop", 8.0, 5.0, 1.0, Disturbance(0.1, 2.0, 4.0))
+    flc = rows["flc"].metrics
+    # the load moves the tip by millimetres, and the FLC brings it back under 1 mm while the
+    # mass still hangs (the issue's target); the PCC baseline's run is only reported
+    assert flc["peak_error_mm"] > 2 * RECOVERED_MM
+    assert not flc["diverged"] and flc["recovery_loaded_s"] is not None
+    assert flc["recovery_loaded_s"] < 2.0
+    assert np.isfinite(rows["pcc"].metrics["peak_error_mm"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["circle", "dual-loop"])
+def test_full_table_v_rows_on_the_cosserat_plant(name: str) -> None:
+    _check(name, None, 10.0, 5.0)
