@@ -11,9 +11,11 @@ A run has three phases, all driven by the controller at the control period of th
 Metrics (JSON): ``rmse_mm`` and ``max_error_mm`` of the *true* tip position against the desired
 one (not the noisy measurement), ``orientation_rmse_deg`` = RMS of the pitch and yaw errors
 (``sqrt(mean(e_pitch² + e_yaw²))``), ``diverged`` (a non-finite pose, or the tip more than
-:data:`DIVERGED_MM` from the path). With a disturbance: ``peak_error_mm`` (from the onset on),
-``recovery_s`` (from the onset until the error stays below :data:`RECOVERED_MM` for the rest of
-the run; None if it never does), and the same split into the time the load hangs
+:data:`DIVERGED_MM` from the path; a non-finite pose, e.g. a Cosserat rod solve that did not
+converge, stops the run, and ``stopped_at_s`` says when; the error metrics are then null).
+With a disturbance: ``peak_error_mm`` (from the onset on), ``recovery_s`` (from the onset
+until the error stays below :data:`RECOVERED_MM` for the rest of the run; None if it never
+does), and the same split into the time the load hangs
 (``recovery_loaded_s``) and after it is removed (``recovery_unloaded_s``). ``wall_time_s`` is
 the time of the control loop (controller + plant), without loading and compiling the rules.
 
@@ -97,6 +99,8 @@ class RunResult:
     disturbance: Disturbance | None
     wall_s: float
     metrics: dict[str, Any] = field(default_factory=dict)
+    #: path time at which the run stopped because the plant diverged (None: it ran to the end)
+    stopped_s: float | None = None
 
 
 def make_controller(name: str, robot: RobotConfig, backend: str = "numpy",
@@ -167,11 +171,13 @@ def run_path_following(
     else:
         cstate, motor = ctrl.reset(1)
     n = len(t)
-    actual = np.empty((n, 3))
-    measured = np.empty((n, 3))
-    pitch = np.empty(n)
-    yaw = np.empty(n)
+    # NaN where the run stopped early (a diverged plant)
+    actual = np.full((n, 3), np.nan)
+    measured = np.full((n, 3), np.nan)
+    pitch = np.full(n, np.nan)
+    yaw = np.full(n, np.nan)
     cats: list[str] = []
+    stopped: float | None = None
 
     def record(j: int) -> None:
         actual[j] = state.tip_position_mm[0]
@@ -198,12 +204,22 @@ def run_path_following(
         record(i + 1)
         if progress is not None and (i + 1) % STEP_PACKET == 0:
             progress(STEP_PACKET)
-    if progress is not None and (n - 1) % STEP_PACKET:
-        progress((n - 1) % STEP_PACKET)
+        if not np.all(np.isfinite(actual[i + 1])):
+            # the plant diverged (e.g. a rod solve that did not converge): nothing more to
+            # simulate; the rest of the run stays NaN and the metrics say diverged
+            stopped = float(t[i + 1])
+            if cats:
+                cats.extend(["-"] * (n - len(cats)))
+            if progress is not None:
+                progress(n - 2 - i + (i + 1) % STEP_PACKET)
+            break
+    else:
+        if progress is not None and (n - 1) % STEP_PACKET:
+            progress((n - 1) % STEP_PACKET)
     wall = time.perf_counter() - start
     err = np.linalg.norm(actual - pos_d, axis=-1)
     res = RunResult(ctrl.name, path.name, t, pos_d, actual, measured, err, pitch, yaw,
-                    pitch_d, yaw_d, cats, disturbance, wall)
+                    pitch_d, yaw_d, cats, disturbance, wall, stopped_s=stopped)
     res.metrics = metrics(res)
     return res
 
@@ -223,6 +239,7 @@ def metrics(res: RunResult) -> dict[str, Any]:
         "yaw_rmse_deg": float(np.sqrt(np.mean(ey ** 2))) if finite else None,
         "diverged": (not finite) or bool(err.max() > DIVERGED_MM),
         "steps": int(len(res.t_s)),
+        "stopped_at_s": res.stopped_s,
         "scored_steps": int(on.sum()),
         "wall_time_s": res.wall_s,
     }
@@ -332,7 +349,9 @@ def format_summary(data: dict[str, Any]) -> str:
              f"RMSE {data['rmse_mm']:.3f} mm, max {data['max_error_mm']:.3f} mm, "
              f"orientation RMSE {data['orientation_rmse_deg']:.3f} deg"
              if data["rmse_mm"] is not None else
-             f"{data['controller'].upper()} on {data['path']}: diverged (non-finite pose)"]
+             f"{data['controller'].upper()} on {data['path']}: diverged (non-finite pose"
+             + (f" at t = {data['stopped_at_s']:.2f} s: the plant's solve failed, the run "
+                "stopped there)" if data.get("stopped_at_s") is not None else ")")]
     if "disturbance" in data:
         rec = data["recovery_s"]
         lines.append(f"  disturbance {data['disturbance']}: peak {data['peak_error_mm']:.3f} mm, "

@@ -25,6 +25,17 @@ from fuzzydsl.robot.schema import Path, build, dotted, load_yaml_with_spans, rea
 N_SECTIONS = 3
 #: ``plant.model`` values.
 PLANT_MODELS = ("pcc", "cosserat")
+#: Keys of a robot file that only one plant model reads (``*``: any list index; a key also
+#: covers everything below it), with what the other model uses instead. Setting one of them
+#: (``--set``, or a ``robustness:`` entry) for a robot of the other model is an error, not a
+#: silent no-op.
+MODEL_ONLY_KEYS: dict[str, tuple[tuple[str, str], ...]] = {
+    "pcc": (("geometry.sections.*.bending_stiffness_nmm_per_rad",
+             "the Cosserat rod's bending stiffness comes from 'rod.backbone'"),),
+    "cosserat": (("rod", "the PCC plant has no rod: its backbone stiffness is "
+                         "'geometry.sections.N.bending_stiffness_nmm_per_rad' and it has no "
+                         "self-weight"),),
+}
 
 
 def _pos(doc: str = "") -> dict[str, Any]:
@@ -187,15 +198,54 @@ class RobotConfig:
     source: str = field(default="<string>", compare=False, metadata={"internal": True})
 
     def _checks(self) -> list[tuple[str | tuple[str | int, ...], str]]:
-        return [*self._rod_checks(), *check_keys(self)]
+        return [*self._rod_checks(), *self._model_checks(), *check_keys(self)]
 
-    def _rod_checks(self) -> list[tuple[str, str]]:
-        out: list[tuple[str, str]] = []
+    def _model_checks(self) -> list[tuple[str | tuple[str | int, ...], str]]:
+        """Switches and sampled keys that the chosen plant model would silently ignore."""
+        out: list[tuple[str | tuple[str | int, ...], str]] = []
+        model = self.plant.model
+        if model == "cosserat" and not self.plant.effects.elasticity:
+            out.append((("plant", "effects", "elasticity"),
+                        "false (rigid cables) is a PCC-plant switch: the Cosserat plant's "
+                        "motors set cable displacements and the tension follows from the "
+                        "cable's stiffness, so its cables are always elastic; set it true, or "
+                        "use --set plant.model=pcc (stiffer cables: "
+                        "plant.cable_stiffness_n_per_mm)"))
+        for i, p in enumerate(self.robustness.parameters):
+            why = model_only_key(p.key, model) if p.applies_to(model) else None
+            if why is not None:
+                out.append((("robustness", "parameters", i, "key"),
+                            f"samples '{p.key}', which the {model} plant does not read "
+                            f"({why}); add 'models: [{_other_model(model)}]' to the entry"))
+        return out
+
+    def _rod_checks(self) -> list[tuple[str | tuple[str | int, ...], str]]:
+        out: list[tuple[str | tuple[str | int, ...], str]] = []
         if self.rod is None:
             if self.plant.model == "cosserat":
-                out.append(("plant", "'plant.model: cosserat' needs a 'rod' section "
-                                     "(backbone material, disks, masses)"))
+                out.append((("plant", "model"), "is cosserat, which needs a 'rod' section "
+                                                "(backbone material, disks, masses)"))
             return out
+        secs = self.rod.sections
+        if len(secs) != len(self.geometry.sections):
+            out.append((("rod", "sections"), f"must have {len(self.geometry.sections)} items "
+                                             f"(one per geometry section), got {len(secs)}"))
+            return out
+        for i, (rs, gs) in enumerate(zip(secs, self.geometry.sections, strict=True)):
+            if rs.length_mm not in (0.0, gs.length_mm):
+                out.append((("rod", "sections", i, "length_mm"),
+                            f"({rs.length_mm:g}) differs from geometry.sections.{i}.length_mm "
+                            f"= {gs.length_mm:g} (leave it out)"))
+        if self.rod.tendons:
+            out.append((("rod", "tendons"), "is for rod-only files: a full robot's tendons are "
+                                            "its cables (geometry holes)"))
+        if self.geometry.cable_hole_radius_mm >= self.rod.disk_radius_mm:
+            out.append((("rod", "disk_radius_mm"),
+                        f"({self.rod.disk_radius_mm:g}) must be larger than "
+                        f"geometry.cable_hole_radius_mm = "
+                        f"{self.geometry.cable_hole_radius_mm:g}: the cables would run outside "
+                        "the disks"))
+        return out
         secs = self.rod.sections
         if len(secs) != len(self.geometry.sections):
             out.append(("rod", f"'rod.sections' must have {len(self.geometry.sections)} "
@@ -286,12 +336,48 @@ def _with_source(robot: RobotConfig, source: str) -> RobotConfig:
     return replace(robot, source=source)
 
 
-def load_robot(path: str | FsPath, overrides: Sequence[str] = ()) -> RobotConfig:
-    """Read, override and validate a robot YAML file."""
+def _other_model(model: str) -> str:
+    return ", ".join(m for m in PLANT_MODELS if m != model)
+
+
+def model_only_key(key: str | Path, model: str) -> str | None:
+    """Why plant model ``model`` does not read ``key`` (dotted or a path), or None if it
+    does."""
+    parts = [str(p) for p in (key.split(".") if isinstance(key, str) else key)]
+    for other, entries in MODEL_ONLY_KEYS.items():
+        if other == model:
+            continue
+        for pattern, why in entries:
+            pat = pattern.split(".")
+            if len(parts) >= len(pat) and all(
+                    q == "*" and p.isdigit() or q == p for q, p in zip(pat, parts, strict=False)):
+                return f"only the {other} plant reads it; {why}"
+    return None
+
+
+def check_model_overrides(robot: RobotConfig, overrides: Iterable[str]) -> None:
+    """Refuse a ``--set`` of a key that the robot's plant model does not read."""
+    for text in overrides:
+        path, _value, span = _parse_override(text)
+        why = model_only_key(path, robot.plant.model)
+        if why is not None:
+            model = robot.plant.model
+            raise FzError(f"'{dotted(path)}' has no effect with plant.model '{model}': {why}",
+                          span, hint=f"drop it, or add --set plant.model={_other_model(model)}")
+
+
+def load_robot(path: str | FsPath, overrides: Sequence[str] = (),
+               model_keys: bool = True) -> RobotConfig:
+    """Read, override and validate a robot YAML file. With ``model_keys`` an override of a
+    key that the robot's ``plant.model`` does not read is an error (:data:`MODEL_ONLY_KEYS`);
+    tools that read such keys themselves (the rod statics) turn it off."""
     filename = str(path)
     raw, spans = read_robot_yaml(path)
     raw = apply_overrides(raw, overrides, spans)
-    return robot_from_dict(raw, filename, spans)
+    robot = robot_from_dict(raw, filename, spans)
+    if model_keys:
+        check_model_overrides(robot, overrides)
+    return robot
 
 
 def load_raw(path: str | FsPath) -> tuple[Any, dict[Path, Span]]:

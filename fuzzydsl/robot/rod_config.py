@@ -135,6 +135,7 @@ def load_rod_robot(path: str | FsPath, overrides: tuple[str, ...] | list[str] = 
     filename = str(path)
     raw, spans = read_robot_yaml(path)
     if isinstance(raw, dict) and "geometry" in raw:
-        return load_robot(path, list(overrides))
+        # the statics solve the rod whatever plant.model says: rod keys always apply
+        return load_robot(path, list(overrides), model_keys=False)
     raw = apply_overrides(raw, overrides, spans)
     return replace(build(RodRobotConfig, raw, spans, filename), source=filename)

@@ -14,6 +14,7 @@ path is a tuple of keys and list indices; ``--set`` overrides put their own span
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from collections.abc import Mapping
@@ -198,6 +199,9 @@ class _Builder:
             raise TypeError(f"unsupported schema type {tp}")
         if not ok:
             self.fail(path, f"'{dotted(path)}' must be {_type_name(tp)}, got {_describe(value)}")
+            return _BAD
+        if tp is float and not math.isfinite(value):  # .inf / .nan: no physical parameter
+            self.fail(path, f"'{dotted(path)}' must be a finite number, got {value}")
             return _BAD
         if tp in (float, int) and not self.check_range(value, path, meta):
             return _BAD

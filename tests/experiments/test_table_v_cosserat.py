@@ -75,3 +75,24 @@ def test_flc_recovers_from_the_100g_impact_while_loaded_on_the_cosserat_plant() 
 @pytest.mark.parametrize("name", ["circle", "dual-loop"])
 def test_full_table_v_rows_on_the_cosserat_plant(name: str) -> None:
     _check(name, None, 10.0, 5.0)
+
+
+def test_a_failed_rod_solve_stops_the_run_and_the_json_says_diverged(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """20 kg at the tip: the rod solve does not converge; the command ends normally."""
+    import json
+
+    from fuzzydsl.cli.main import main
+
+    csv = tmp_path / "arc.csv"
+    csv.write_text("t,x,y,z,pitch,yaw\n0,10,0,162,0,0\n1,11,0.4,162,0,0\n")
+    out = tmp_path / "run.json"
+    code = main(["experiment", "path-following", "--robot", str(ROBOT_FILE), "--set",
+                 COSSERAT[0], "--path", str(csv), "--lead-in", "0.5", "--settle", "0.1",
+                 "--disturbance", "20kg@0.3:0.5", "--json", str(out)])
+    captured = capsys.readouterr()
+    assert code == 0 and "Traceback" not in captured.err
+    data = json.loads(out.read_text())
+    assert data["diverged"] is True and data["rmse_mm"] is None
+    assert data["stopped_at_s"] == pytest.approx(0.3, abs=0.011)
+    assert "diverged (non-finite pose at t = 0.30 s" in captured.out
