@@ -13,8 +13,8 @@ Sampling (the paper does not say how its workspace was swept): ``square`` (defau
 over the four ideal displacements :math:`\Delta l_1, \Delta l_2, \Delta l_5, \Delta l_6`, each in
 ``[-D, D]`` with ``D = r θ_max / √2`` (the largest square inside each section's bending limit);
 ``disk`` keeps the grid points with :math:`|v| \le r θ_max`. ``--model plant`` runs the same
-commands through the simulated plant (elasticity, misalignment, backlash; no noise) instead of
-pure kinematics.
+commands through the simulated plant of the robot's ``plant.model`` (the Cosserat rod by
+default for cr3; elasticity, misalignment, backlash; no noise) instead of pure kinematics.
 """
 
 from __future__ import annotations
@@ -27,6 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzydsl.errors import FzError
+from fuzzydsl.experiments.progress import Progress
+from fuzzydsl.experiments.progress import add_argument as add_progress_argument
 from fuzzydsl.robot import kinematics as kin
 from fuzzydsl.robot.config import RobotConfig
 
@@ -46,9 +48,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sampling", choices=("square", "disk"), default="square")
     parser.add_argument("--max-bend-deg", type=float, default=None,
                         help="bending limit of base and middle (default: the robot's)")
-    parser.add_argument("--model", choices=("kinematic", "plant"), default="kinematic")
+    parser.add_argument("--model", choices=("kinematic", "plant"), default="kinematic",
+                        help="pure kinematics (default) or the simulated plant of the robot's "
+                             "plant.model")
     parser.add_argument("--plant-samples", type=int, default=20000,
-                        help="random subset simulated with --model plant (default 20000)")
+                        help="random subset simulated with --model plant (default 20000; the "
+                             "Cosserat plant takes ~20 ms CPU per pose)")
+    add_progress_argument(parser)
 
 
 def _section_grid(limit_rad: float, radius: float, n: int, sampling: str) -> Array:
@@ -96,24 +102,42 @@ def kinematic_changes(robot: RobotConfig, v: Array) -> tuple[Array, Array, Array
     return np.degrees(yaw), np.degrees(pitch), np.degrees(roll), pose.tip_position
 
 
-def plant_changes(robot: RobotConfig, v: Array, seed: int) -> tuple[Array, Array, Array, Array]:
+#: Poses simulated per plant batch by ``--model plant`` (one progress-bar update each).
+PLANT_CHUNK = 200
+
+
+def plant_changes(robot: RobotConfig, v: Array, seed: int,
+                  progress: Any = None) -> tuple[Array, Array, Array, Array]:
     """As :func:`kinematic_changes` through the simulated plant (sensor noise off), relative to
-    each robot's state after ``reset``."""
+    each robot's state after ``reset``. Pose ``i`` is robot ``i`` with its own hole errors
+    (streams keyed by ``(seed, i)``), so the numbers do not depend on the chunking;
+    ``progress(n)`` is told the poses done (a bar)."""
     from dataclasses import replace
 
     from fuzzydsl.sim import Plant
 
     quiet = replace(robot, sensor=replace(robot.sensor, noise=False))
-    plant = Plant(quiet, batch=len(v), seed=seed)
-    _, start = plant.reset()
-    _, state = plant.step(kin.motor_from_ideal(v, robot, kin.PAPER_COMPENSATION))
-    return (state.yaw_deg - start.yaw_deg, state.pitch_deg - start.pitch_deg,
-            state.roll_deg - start.roll_deg, state.tip_position_mm)
+    motors = kin.motor_from_ideal(v, robot, kin.PAPER_COMPENSATION)
+    out = np.full((4, len(v), 3), np.nan)
+    for lo in range(0, len(v), PLANT_CHUNK):
+        hi = min(lo + PLANT_CHUNK, len(v))
+        plant = Plant([quiet] * (hi - lo), seed=seed, fast=False,
+                      stream_keys=list(range(lo, hi)))
+        _, start = plant.reset()
+        _, state = plant.step(motors[lo:hi])
+        out[0, lo:hi, 0] = state.yaw_deg - start.yaw_deg
+        out[1, lo:hi, 0] = state.pitch_deg - start.pitch_deg
+        out[2, lo:hi, 0] = state.roll_deg - start.roll_deg
+        out[3, lo:hi] = state.tip_position_mm
+        if progress is not None:
+            progress(hi - lo)
+    return out[0, :, 0], out[1, :, 0], out[2, :, 0], out[3]
 
 
 def orientation_coupling(robot: RobotConfig, grid: int = 17, sampling: str = "square",
                          max_bend_deg: float | None = None, model: str = "kinematic",
-                         seed: int = 0, plant_samples: int = 20000) -> dict[str, Any]:
+                         seed: int = 0, plant_samples: int = 20000,
+                         progress: Any = None) -> dict[str, Any]:
     """Run the study; returns a JSON-ready dict (``samples`` holds arrays for the plot)."""
     if grid < 2:
         raise FzError(f"--grid must be at least 2, got {grid}")
@@ -121,7 +145,10 @@ def orientation_coupling(robot: RobotConfig, grid: int = 17, sampling: str = "sq
     if model == "plant":
         if len(v) > plant_samples:
             v = v[np.random.default_rng(seed).choice(len(v), plant_samples, replace=False)]
-        yaw, pitch, roll, tips = plant_changes(robot, v, seed)
+        if progress is not None:
+            progress.set_total(len(v))
+        yaw, pitch, roll, tips = plant_changes(robot, v, seed,
+                                               progress.steps if progress else None)
     else:
         yaw, pitch, roll, tips = kinematic_changes(robot, v)
     sensitivity = []
@@ -204,8 +231,10 @@ def run(args: argparse.Namespace) -> int:
     from fuzzydsl.cli.experiment import robot_from_args, write_json
 
     robot = robot_from_args(args)
-    result = orientation_coupling(robot, args.grid, args.sampling, args.max_bend_deg,
-                                  args.model, args.seed, args.plant_samples)
+    with Progress(0, f"orientation-coupling ({robot.plant.model} plant)",
+                  args.model == "plant" and not args.no_progress, unit="pose") as bar:
+        result = orientation_coupling(robot, args.grid, args.sampling, args.max_bend_deg,
+                                      args.model, args.seed, args.plant_samples, bar)
     if args.plot:
         plot(result, args.plot)
     out = {k: v for k, v in result.items() if k != "samples"}

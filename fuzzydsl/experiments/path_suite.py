@@ -20,17 +20,18 @@ entry per path holding the metrics of each controller (and the step metrics / wo
 
 from __future__ import annotations
 
-import sys
 from typing import Any
 
 import numpy as np
 
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.experiments import progress as prog
 from fuzzydsl.experiments.path_following import (
     DEFAULT_RULES,
     RunResult,
     result_json,
     run_path_following,
+    run_steps,
 )
 from fuzzydsl.experiments.paths import TipPath
 from fuzzydsl.robot.config import RobotConfig
@@ -106,26 +107,33 @@ def run_suite(robot: RobotConfig, overrides: list[str], seed: int = 0, n_random:
               max_rho: float | None = 25.0, max_speed: float = 3.0, csv: list[str] = (),
               controllers: tuple[str, ...] = ("flc", "pcc"), backend: str = "numpy",
               rules: str = str(DEFAULT_RULES), say: Any = None,
-              builtin: tuple[str, ...] = SUITE,
+              builtin: tuple[str, ...] = SUITE, progress: prog.Progress | None = None,
               ) -> tuple[dict[str, Any], list[list[RunResult]]]:
-    """Every path with every controller; returns the JSON data and the runs (per path)."""
+    """Every path with every controller; returns the JSON data and the runs (per path).
+    ``progress``: a bar over every plant step (it then takes ``say``'s messages too)."""
     from fuzzydsl.control.flc import FuzzyController, load_evaluator
     from fuzzydsl.experiments.paths import step_times
 
-    say = say or (lambda _m: None)
+    say = progress.note if progress is not None else (say or (lambda _m: None))
     evaluator = load_evaluator(rules, backend)
     entries: list[dict[str, Any]] = []
     runs: list[list[RunResult]] = []
-    for path, check in build_paths(robot, n_random, seed, max_rho, max_speed, list(csv), say,
-                                   builtin):
+    planned = build_paths(robot, n_random, seed, max_rho, max_speed, list(csv), say, builtin)
+    if progress is not None:
+        progress.set_total(len(controllers) * sum(run_steps(robot, p) for p, _ in planned))
+    for path, check in planned:
         entry: dict[str, Any] = {"path": path.name, "description": path.description,
                                  "duration_s": path.duration_s, "workspace": check,
                                  "controllers": {}}
         per: list[RunResult] = []
         for name in controllers:
-            say(f"  running {path.name} / {name} ...")
+            if progress is not None:
+                progress.run(f"{path.name} / {name}")
+            else:
+                say(f"  running {path.name} / {name} ...")
             ctrl = FuzzyController(robot, evaluator=evaluator) if name == "flc" else None
-            res = run_path_following(robot, path, name, seed, None, backend, ctrl=ctrl)
+            res = run_path_following(robot, path, name, seed, None, backend, ctrl=ctrl,
+                                     progress=progress.steps if progress else None)
             data = result_json(res, robot, overrides, seed, backend)
             if path.name == "steps":
                 data["step_response"] = step_metrics(res, step_times(path))
@@ -226,6 +234,7 @@ def add_arguments(parser: Any) -> None:
                         help="how the FLC's fuzzy system runs (default numpy)")
     parser.add_argument("--rules", default=str(DEFAULT_RULES), metavar="FILE.fz",
                         help="the controller's rules (default rules/cr3/flc.fz)")
+    prog.add_argument(parser)
 
 
 def run(args: Any) -> int:
@@ -253,10 +262,12 @@ def run(args: Any) -> int:
         raise FzError("nothing to run", Span("--paths"),
                       hint="give suite paths, --random N or --path FILE.csv")
     robot = robot_from_args(args)
-    data, runs = run_suite(
-        robot, list(args.overrides), args.seed, args.random, args.max_rho or None,
-        args.max_speed, args.csv, ctrls, args.backend, args.rules,
-        say=lambda m: print(m, file=sys.stderr, flush=True), builtin=builtin)
+    with prog.Progress(0, f"path-suite ({robot.plant.model} plant)",
+                       not args.no_progress) as bar:
+        data, runs = run_suite(
+            robot, list(args.overrides), args.seed, args.random, args.max_rho or None,
+            args.max_speed, args.csv, ctrls, args.backend, args.rules, builtin=builtin,
+            progress=bar)
     print(format_table(data))
     write_json(args.json, data)
     if args.plot:

@@ -60,11 +60,18 @@ class Progress:
             print(f"  running {label} ...", file=self.stream, flush=True)
 
     def note(self, text: str) -> None:
-        """A message that is not a run (e.g. a workspace check), above the bar."""
+        """A message for the user that is not progress (e.g. a workspace check): always
+        shown, above the bar if there is one."""
         if self.bar is not None:
             self.bar.write(text, file=self.stream)
-        elif self.lines:
+        else:
             print(text, file=self.stream, flush=True)
+
+    def set_total(self, total: int) -> None:
+        """The number of steps, when it is known only once the work is planned."""
+        if self.bar is not None:
+            self.bar.total = int(total)
+            self.bar.refresh()
 
     @property
     def steps(self) -> Callable[[int], None] | None:

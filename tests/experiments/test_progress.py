@@ -58,7 +58,8 @@ def test_disabled_progress_is_silent(stream: io.StringIO) -> None:
     with Progress(100, "test", enabled=False, stream=stream) as bar:
         bar.run("circle / flc")
         assert bar.steps is None
-    assert stream.getvalue() == ""
+        bar.note("path arc: 2 samples outside")  # a result, not progress: still shown
+    assert stream.getvalue() == "path arc: 2 samples outside\n"
 
 
 def test_table_v_total_is_the_sum_of_its_runs() -> None:
