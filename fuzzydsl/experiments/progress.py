@@ -48,7 +48,7 @@ class Progress:
         if enabled and tty:
             from tqdm import tqdm
 
-            self.bar = tqdm(total=int(total), desc=desc, unit=unit, unit_scale=True,
+            self.bar = tqdm(total=int(total), desc=desc, unit=unit, unit_scale=unit == "step",
                             file=self.stream, dynamic_ncols=True, mininterval=0.5,
                             smoothing=0.05)
 

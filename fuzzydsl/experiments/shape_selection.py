@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 
 from fuzzydsl.errors import FzError, Span
+from fuzzydsl.experiments.progress import Progress
+from fuzzydsl.experiments.progress import add_argument as add_progress_argument
 from fuzzydsl.robot import kinematics
 from fuzzydsl.robot.config import RobotConfig
 
@@ -124,8 +126,10 @@ def clearance(robot: RobotConfig, bend: np.ndarray, obstacles: tuple[Obstacle, .
 
 
 def sweep(robot: RobotConfig, target: np.ndarray, offsets: list[tuple[float, float]],
-          seed: int = 0, settle_s: float = SETTLE_S) -> list[dict[str, Any]]:
-    """(a): from straight, each offset pair towards ``target``; the final true shapes."""
+          seed: int = 0, settle_s: float = SETTLE_S, progress: Any = None
+          ) -> list[dict[str, Any]]:
+    """(a): from straight, each offset pair towards ``target``; the final true shapes.
+    ``progress``: a :class:`~fuzzydsl.experiments.progress.Progress` over the runs."""
     from fuzzydsl.control.shape import category
     from fuzzydsl.experiments.paths import TipPath
 
@@ -134,7 +138,9 @@ def sweep(robot: RobotConfig, target: np.ndarray, offsets: list[tuple[float, flo
     out = []
     for d5, d6 in offsets:
         rob = with_offsets(robot, d5, d6)
+        _announce(progress, f"(a) d5={d5:g} d6={d6:g}")
         res, state = _run(rob, path, seed, settle_s)
+        _done(progress)
         v = res[1]
         try:
             cat = category(float(v[0]), float(v[1]))
@@ -194,13 +200,16 @@ def distinct_shapes(entries: list[dict[str, Any]]) -> int:
 
 
 def avoid(robot: RobotConfig, path: Any, offsets: list[tuple[float, float]],
-          obstacles: tuple[Obstacle, ...], seed: int = 0) -> tuple[dict[str, Any], list[Any]]:
+          obstacles: tuple[Obstacle, ...], seed: int = 0, progress: Any = None
+          ) -> tuple[dict[str, Any], list[Any]]:
     """(b): every offset pair along ``path``; the chosen one and all candidates."""
     cands = []
     runs = []
     for d5, d6 in offsets:
+        _announce(progress, f"(b) d5={d5:g} d6={d6:g}")
         (m, _v, clear, bends), _ = _run(with_offsets(robot, d5, d6), path, seed, SETTLE_S,
                                         obstacles)
+        _done(progress)
         cands.append({"delta5_mm": d5, "delta6_mm": d6, "min_clearance_mm": clear,
                       "tip_rmse_mm": m["rmse_mm"]})
         runs.append(bends)
@@ -209,6 +218,16 @@ def avoid(robot: RobotConfig, path: Any, offsets: list[tuple[float, float]],
     best = max(pool, key=lambda c: c["min_clearance_mm"])
     return {**best, "cleared": best["min_clearance_mm"] > 0, "candidates": cands,
             "obstacles": [o.as_json() for o in obstacles]}, runs
+
+
+def _announce(progress: Any, label: str) -> None:
+    if progress is not None:
+        progress.run(label)
+
+
+def _done(progress: Any) -> None:
+    if progress is not None and progress.steps is not None:
+        progress.steps(1)
 
 
 def default_path() -> Any:
@@ -291,6 +310,7 @@ def add_arguments(parser: Any) -> None:
                         metavar="sphere:X,Y,Z,R|cylinder:X,Y,R",
                         help="an obstacle (repeatable; default: a post beside the robot)")
     parser.add_argument("--scene", metavar="FILE.yaml", help="obstacles from a YAML file")
+    add_progress_argument(parser)
 
 
 def run(args: Any) -> int:
@@ -307,7 +327,11 @@ def run(args: Any) -> int:
         obstacles = obstacles + load_scene(args.scene)
     if not obstacles:
         obstacles = DEFAULT_SCENE
-    sw = sweep(robot, target, offsets, args.seed)
+    bar = Progress(2 * len(offsets), f"shape-selection ({robot.plant.model} plant)",
+                   not args.no_progress, unit="run")
+    with bar:
+        sw = sweep(robot, target, offsets, args.seed, progress=bar)
+        ob, runs = avoid(robot, default_path(), offsets, obstacles, args.seed, progress=bar)
     n = distinct_shapes(sw)
     print(f"(a) delta5 sweep towards ({args.target}) from straight: {n} distinct shapes")
     for e in sw:
@@ -315,7 +339,6 @@ def run(args: Any) -> int:
         print(f"  d5={e['delta5_mm']:+g} d6={e['delta6_mm']:+g} mm: category {e['category']}, "
               f"middle end ({mid[0]:.1f}, {mid[1]:.1f}, {mid[2]:.1f}) mm, tip error "
               f"{e['tip_error_mm']:.3f} mm")
-    ob, runs = avoid(robot, default_path(), offsets, obstacles, args.seed)
     print(f"(b) obstacles {', '.join(f'{o.kind} {o.centre} r={o.radius:g}' for o in obstacles)}:")
     for c in ob["candidates"]:
         print(f"  d5={c['delta5_mm']:+g} d6={c['delta6_mm']:+g}: clearance "
