@@ -246,22 +246,6 @@ class RobotConfig:
                         f"{self.geometry.cable_hole_radius_mm:g}: the cables would run outside "
                         "the disks"))
         return out
-        secs = self.rod.sections
-        if len(secs) != len(self.geometry.sections):
-            out.append(("rod", f"'rod.sections' must have {len(self.geometry.sections)} "
-                               f"items (one per geometry section), got {len(secs)}"))
-            return out
-        for i, (rs, gs) in enumerate(zip(secs, self.geometry.sections, strict=True)):
-            if rs.length_mm not in (0.0, gs.length_mm):
-                out.append((f"rod.sections.{i}", f"length_mm {rs.length_mm:g} differs from "
-                            f"geometry.sections.{i}.length_mm = {gs.length_mm:g} (leave it out)"))
-        if self.rod.tendons:
-            out.append(("rod", "'rod.tendons' is for rod-only files: a full robot's tendons "
-                               "are its cables (geometry holes)"))
-        if self.geometry.cable_hole_radius_mm >= self.rod.disk_radius_mm:
-            out.append(("rod", f"'rod.disk_radius_mm' ({self.rod.disk_radius_mm:g}) must be "
-                               "larger than geometry.cable_hole_radius_mm"))
-        return out
 
 
 def _parse_override(text: str) -> tuple[Path, Any, Span]:
