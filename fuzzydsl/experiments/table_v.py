@@ -81,8 +81,9 @@ def run_table_v(
         c = FuzzyController(rob, evaluator=evaluator) if ctrl == "flc" else None
         return run_path_following(rob, path, ctrl, s, d, backend, ctrl=c, progress=steps)
 
-    data: dict[str, Any] = {"robot_file": robot_file, "overrides": overrides, "seed": seed,
-                            "seeds": seeds, "backend": backend, "table_v": []}
+    data: dict[str, Any] = {"robot_file": robot_file, "overrides": overrides,
+                            "plant_model": robot.plant.model, "seed": seed, "seeds": seeds,
+                            "backend": backend, "table_v": []}
     nominal: dict[str, list[RunResult]] = {}
     for name in ("circle", "dual-loop"):
         path = get_path(name)
@@ -154,7 +155,8 @@ def _mm(x: float | None) -> str:
 def format_report(data: dict[str, Any]) -> str:
     """Table V beside the paper, then the disturbance and robustness results."""
     multi = data.get("seeds", 1) > 1
-    lines = ["Table V: RMS of the path tracking (mm)",
+    model = f", {data['plant_model']} plant" if data.get("plant_model") else ""
+    lines = [f"Table V: RMS of the path tracking (mm{model})",
              f"  {'Path':<34}{'paper (hardware)':>18}{'this (simulation)':>20}"
              + (f"{'mean +- sd over ' + str(data['seeds']) + ' seeds':>30}" if multi else "")]
     for row in data["table_v"]:
