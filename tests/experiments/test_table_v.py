@@ -49,7 +49,8 @@ def test_report_prints_table_v_beside_the_paper() -> None:
 
 @pytest.mark.slow
 def test_table_v_command_meets_the_targets(tmp_path: Path) -> None:
-    """The full reproduction (several minutes): the issue's targets on the default plant."""
+    """The full reproduction (a few minutes of CPU): the issue's targets on the default plant
+    (cr3.yaml: the Cosserat rod), where the FLC also beats the PCC baseline on both paths."""
     out = tmp_path / "table_v.json"
     fig11, fig12 = tmp_path / "fig11.png", tmp_path / "fig12.png"
     assert main(["experiment", "table-v", "--robot", str(ROBOT_FILE), "--json", str(out),
@@ -58,6 +59,8 @@ def test_table_v_command_meets_the_targets(tmp_path: Path) -> None:
     rmse = {(r["path"], r["controller"]): r["rmse_mm"] for r in data["table_v"]}
     assert rmse[("circle", "flc")] <= 0.28
     assert rmse[("dual-loop", "flc")] <= 0.54
+    assert data["plant_model"] == "cosserat"
+    assert all(rmse[(p, "flc")] < rmse[(p, "pcc")] for p in ("circle", "dual-loop"))
     for r in data["disturbance"]:
         if r["controller"] == "flc":
             assert not r["diverged"] and r["recovery_s"] is not None
