@@ -90,7 +90,8 @@ def test_a_sampled_key_the_model_does_not_read_needs_models() -> None:
 @pytest.mark.parametrize(("override", "key", "problem"), [
     ("geometry.sections.0.length_mm=0", "geometry.sections.0.length_mm", "greater than 0"),
     ("rod.backbone.youngs_modulus_gpa=-1", "rod.backbone.youngs_modulus_gpa", "greater than 0"),
-    ("rod.backbone.shear_modulus_gpa=0", "rod.backbone.shear_modulus_gpa", "greater than 0"),
+    ("rod.backbone.shear_modulus_gpa=-1", "rod.backbone.shear_modulus_gpa", "negative"),
+    ("rod.backbone.poisson_ratio=0.6", "rod.backbone.poisson_ratio", "less than 0.5"),
     ("plant.cable_stiffness_n_per_mm=-3", "plant.cable_stiffness_n_per_mm", "greater than 0"),
     ("rod.disk_radius_mm=4", "rod.disk_radius_mm", "outside the disks"),
     ("rod.sections.0.length_mm=30", "rod.sections.0.length_mm", "differs from"),
