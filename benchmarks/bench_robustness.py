@@ -66,7 +66,9 @@ def main() -> None:
     ap.add_argument("--memory", type=int, metavar="N",
                     help="only the memory run: N robots in chunks of 1,000 on a short path")
     args = ap.parse_args()
-    robot = load_robot(args.robot)
+    # the PCC plant (rows named "pcc", and the 1000-robot target); cr3.yaml defaults to the
+    # Cosserat plant, measured in its own rows below
+    robot = load_robot(args.robot, ["plant.model=pcc"])
     if args.memory:
         memory_run(robot, args.memory, args.controller)
         return
