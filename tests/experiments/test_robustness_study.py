@@ -3,6 +3,7 @@ in process, chunked and on a Dask LocalCluster, the statistics, the command."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import subprocess
@@ -258,7 +259,7 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     assert code == 0
     captured = capsys.readouterr()
     assert "RMSE median" in captured.out and "Spearman" in captured.out
-    assert "plant-step" in captured.err  # the progress bar
+    assert "plant-step" not in captured.err  # no progress bar: stderr is not a terminal
     data = json.loads(out.read_text())
     assert data["robots"] == 3 and data["chunk"] == 2 and data["failure_rmse_mm"] == 0.8
     assert set(data["rmse_mm"]) == {"median", "p95", "max", "mean"}
@@ -270,6 +271,28 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     assert {r["parameter"] for r in data["sensitivity"]["table"]} >= {"backlash", "tip_mass"}
     assert data["worst"]["index"] == int(np.argmax(rm))
     assert png.stat().st_size > 10_000
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_on_a_terminal_stderr(tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    from fuzzydsl.cli.main import main
+
+    args = ["experiment", "robustness", *FAST_ARGS, "--robots", "2", "--path",
+            str(_csv(tmp_path)), "--controller", "pcc", "--lead-in", "0", "--settle", "0.1"]
+    shown = {}
+    for flag in ([], ["--no-progress"]):
+        err = _Terminal()
+        monkeypatch.setattr(sys, "stderr", err)
+        assert main(args + flag) == 0
+        shown[bool(flag)] = err.getvalue()
+    assert "robustness" in shown[False] and "plant-step" in shown[False]
+    assert "100%" in shown[False]  # closed at the end, every step counted
+    assert shown[True] == ""
 
 
 @pytest.mark.parametrize("args, message", [
@@ -286,3 +309,85 @@ def test_command_errors_are_clear(args: list[str], message: str,
                  "--no-progress", *args])
     assert code == 1
     assert message in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------- memory
+def _tiny_path(duration_s: float) -> TipPath:
+    t = np.array([0.0, duration_s])
+    return TipPath("p", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]), np.zeros(2),
+                   np.zeros(2))
+
+
+def test_a_long_run_keeps_no_chunk_result_or_trace() -> None:
+    """Results stream in: every chunk's result is released once its per-robot scalars are
+    stored, and none carries a time series (only the worst robot's rerun does)."""
+    import gc
+    import weakref
+
+    from fuzzydsl.experiments.engines import InProcess
+
+    seen: list[weakref.ref] = []
+    traces: list[bool] = []
+
+    class Probe(InProcess):
+        def map(self, study, chunks, progress=None):  # type: ignore[no-untyped-def]
+            for res in super().map(study, chunks, progress):
+                seen.append(weakref.ref(res))
+                traces.append(res.trace is not None)
+                yield res
+
+    data, worst = rb.run_robustness(load_robot(CR3, FAST), _tiny_path(0.1), "pcc", robots=12,
+                                    chunk=2, engine=Probe(), lead_in_s=0.1, settle_s=0.0)
+    gc.collect()
+    assert len(seen) == data["chunks"] == 6 and not any(traces)
+    assert [r() for r in seen] == [None] * 6
+    assert worst is not None and worst.trace is not None
+
+
+def test_a_chunk_keeps_nothing_per_step() -> None:
+    """The memory a chunk leaves behind, its result included, is the same for a path five
+    times as long: nothing is kept per robot per period (a time series of the 16 robots
+    would add 16 x 24 B a period, 31 kB here)."""
+    import tracemalloc
+
+    robot = load_robot(CR3, FAST)
+    params = robot.robustness.for_model("pcc")
+    held = []
+    for duration in (0.2, 1.0):
+        st = Study(robot, params, _tiny_path(duration), "pcc", 3, None, "numpy", 0.0, 0.0)
+        run_chunk(st, 0, 16)  # one-off allocations (caches) outside the measurement
+        tracemalloc.start()
+        try:
+            res = run_chunk(st, 0, 16)
+            held.append(tracemalloc.get_traced_memory()[0])  # with the result alive
+        finally:
+            tracemalloc.stop()
+        assert res.trace is None
+        assert res.steps == round(duration / robot.controller.period_s) + 1
+        del res
+    assert abs(held[1] - held[0]) < 8192, held
+
+
+# ----------------------------------------------------------------- the C backend
+def test_c_backend_study_matches_numpy_and_its_own_chunks() -> None:
+    """``--backend c``: every chunk builds the generated C evaluator; the per-robot numbers
+    equal the NumPy backend's within the C tolerance (the evaluators differ in the last bits,
+    which the controller's 1 nm motor resolution absorbs) and do not depend on the chunks."""
+    import shutil
+    from dataclasses import replace
+
+    from fuzzydsl.experiments.batch_run import _evaluator
+
+    if shutil.which("cc") is None and shutil.which("gcc") is None:
+        pytest.skip("no C compiler")
+    st_c = replace(study("flc"), backend="c")
+    n = 3
+    c_whole = _fields([run_chunk(st_c, 0, n)])
+    assert type(_evaluator(st_c.rules_text, "c")).__module__.startswith("fuzzydsl.backends.c")
+    _assert_same(c_whole, _fields([run_chunk(st_c, 0, 1), run_chunk(st_c, 1, n)]))
+    numpy_whole = _fields([run_chunk(study("flc"), 0, n)])
+    assert np.isfinite(c_whole["rmse_mm"]).all()
+    assert np.abs(c_whole["rmse_mm"] - numpy_whole["rmse_mm"]).max() < 1e-6
+    assert np.abs(c_whole["max_error_mm"] - numpy_whole["max_error_mm"]).max() < 1e-6
+    assert np.array_equal(c_whole["values"], numpy_whole["values"])
+
