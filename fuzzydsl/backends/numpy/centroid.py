@@ -15,7 +15,10 @@ and the same with weights ``x_i``. Only subsets whose terms overlap somewhere (`
 at compile time and prefix sums (in extended precision), that is a binary search per row. So a
 batch costs ``O(N \log \mathit{res})`` per subset instead of
 ``O(N \cdot T \cdot \mathit{res})``. With ``algebraic_product`` implication and no overlaps,
-:math:`\sum_i d_t M_{ti} = d_t \sum_i M_{ti}`.
+:math:`\sum_i d_t M_{ti} = d_t \sum_i M_{ti}`; where at most two terms overlap (a strong
+partition, or two ramps), a pair's :math:`\sum_i \min(d_s M_{si}, d_t M_{ti})` takes
+:math:`d_s M_{si}` exactly where :math:`r_i = M_{si}/M_{ti} \le d_t/d_s`: with ``r`` sorted
+once, a binary search per row again. Triples under product do not separate (not applicable).
 
 The result equals the sampled centroid up to rounding (relative 1e-15 or so), not bit for bit.
 """
@@ -40,6 +43,9 @@ class _Subset:
     pxm: Array  # pxm[k] = sum of their x * m
     count: int
     x_total: float
+    # a pair under product: prefix sums of the second term's m and x*m in the same order
+    q0: Array | None = None
+    qx: Array | None = None
 
 
 class AnalyticCentroid:
@@ -50,9 +56,11 @@ class AnalyticCentroid:
         self.subsets = subsets
         self.product = product
         if product:
-            self.sum_m = np.asarray([s.p0[-1] for s in subsets])
-            self.sum_xm = np.asarray([s.pxm[-1] for s in subsets])
-            self.cols = np.asarray([int(s.members[0]) for s in subsets], dtype=np.intp)
+            single = [s for s in subsets if s.q0 is None]
+            self.pairs = [s for s in subsets if s.q0 is not None]
+            self.sum_m = np.asarray([s.p0[-1] for s in single])
+            self.sum_xm = np.asarray([s.pxm[-1] for s in single])
+            self.cols = np.asarray([int(s.members[0]) for s in single], dtype=np.intp)
 
     @classmethod
     def build(cls, x: Array, M: Array, implication: str) -> AnalyticCentroid | None:
@@ -80,19 +88,31 @@ class AnalyticCentroid:
         if not found:
             return None  # every term is 0 on the grid: nothing to integrate (sampling gives NaN)
         product = implication == "algebraic_product"
-        if product and any(len(members) > 1 for members, _ in found):
-            return None  # max of products does not separate
+        if product and any(len(members) > 2 for members, _ in found):
+            return None  # a max of three overlapping products does not separate
+        ld = np.longdouble
+
+        def prefix(v: Array, ld: type = ld) -> Array:
+            return np.concatenate([[0.0], np.cumsum(v.astype(ld)).astype(float)])
+
         subsets = []
         for members, m in found:
+            if product and len(members) == 2:
+                s_, t_ = M[members[0]], M[members[1]]
+                keep = (s_ > 0.0) & (t_ > 0.0)
+                r = s_[keep] / t_[keep]
+                order = np.argsort(r, kind="stable")
+                ms, mt, xs = s_[keep][order], t_[keep][order], x[keep][order]
+                subsets.append(_Subset(
+                    members=np.asarray(members, dtype=np.intp), sign=-1.0,
+                    m=r[order], p0=prefix(ms), px=prefix(xs), pxm=prefix(xs.astype(ld) * ms),
+                    count=int(ms.size), x_total=0.0,
+                    q0=prefix(mt), qx=prefix(xs.astype(ld) * mt)))
+                continue
             keep = m > 0.0
             order = np.argsort(m[keep], kind="stable")
             ms = m[keep][order]
             xs = x[keep][order]
-            ld = np.longdouble
-
-            def prefix(v: Array, ld: type = ld) -> Array:
-                return np.concatenate([[0.0], np.cumsum(v.astype(ld)).astype(float)])
-
             subsets.append(_Subset(
                 members=np.asarray(members, dtype=np.intp),
                 sign=1.0 if len(members) % 2 else -1.0,
@@ -106,7 +126,16 @@ class AnalyticCentroid:
         D = np.maximum(D, 0.0)
         if self.product:
             d = D[:, self.cols]
-            return (d @ self.sum_xm) / (d @ self.sum_m)
+            sy, sxy = d @ self.sum_m, d @ self.sum_xm
+            for s in self.pairs:
+                a, b = D[:, s.members[0]], D[:, s.members[1]]
+                # points with r_i <= b / a take a * M_s, the others b * M_t (0/0: no overlap)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    q = np.where(a > 0.0, b / np.where(a > 0.0, a, 1.0), np.inf)
+                k = np.searchsorted(s.m, q, side="right")
+                sy = sy - (a * s.p0[k] + b * (s.q0[-1] - s.q0[k]))  # type: ignore[index]
+                sxy = sxy - (a * s.pxm[k] + b * (s.qx[-1] - s.qx[k]))  # type: ignore[index]
+            return sxy / sy
         sy = 0.0
         sxy = 0.0
         for s in self.subsets:
