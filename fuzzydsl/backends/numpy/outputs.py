@@ -71,6 +71,7 @@ class OutputPlan:
     analytic: AnalyticCentroid | None = None  # for batches (see .centroid)
     nonneg: bool = False  # slot degrees are known to be >= 0 (set by the evaluator)
     is_centroid: bool = False
+    zero_start: bool = False  # S(0, I(d, mu)) == I(d, mu): the first slot needs no aggregation
     slot_terms: list[int] = field(default_factory=list)
     group_norm: Any = None  # joins the degrees of one term (aggregation, or a plain sum)
     impl_groups: list[_ImplGroup] = field(default_factory=list)
@@ -186,6 +187,26 @@ class OutputPlan:
 
         if self.exact_form is not None:
             self.fast, self.analytic, self.impl_groups = False, None, []
+        self.zero_start = self._zero_starts(used)
+
+    def _zero_starts(self, used: set[int]) -> bool:
+        """Whether aggregating the first triggered slot into the empty set (all 0) gives the
+        slot itself, bit for bit: degrees and memberships in [0, 1], each implication keeping
+        [0, 1], and the aggregation's 0 an identity there -- checked on a lattice of [0, 1]
+        with the semantics' own norms rather than assumed per norm."""
+        if not self.nonneg or self.aggregation is None or (used & self.dynamic):
+            return False
+        M = self.M[sorted(used)]  # type: ignore[index]
+        if M.size and not bool(np.all((M >= 0.0) & (M <= 1.0))):
+            return False
+        v = np.concatenate([np.linspace(0.0, 1.0, 257), [5e-324, 1e-300, 1 - 2**-53]])
+        with np.errstate(all="ignore"):
+            for impl in {s.implication for s in self.slots}:
+                w = TNORMS[impl].raw(v[:, None], v[None, :])  # type: ignore[attr-defined,index]
+                if not (np.all((w >= 0.0) & (w <= 1.0))
+                        and np.array_equal(self.aggregation(np.zeros_like(w), w), w)):
+                    return False
+        return True
 
     def _finish_weighted(self) -> None:
         o = self.var
@@ -308,14 +329,22 @@ class OutputPlan:
             # every slot's implication at once (elementwise, so the same values), then the
             # aggregation slot by slot in trigger order, as below
             V = self._implied(D)
+            first = self.zero_start and mask is None
             for k in (range(K) if order is None else order):
+                if first:  # S(0, v) == v (see _zero_starts)
+                    y, first = V[:, k], False
+                    continue
                 new = agg(y, V[:, k])
                 y = new if mask is None else np.where(mask[:, k:k + 1], new, y)
         elif order is None or order.ndim == 1:
+            first = self.zero_start and mask is None
             for k in (range(K) if order is None else order):
                 s = self.slots[k]
                 mu = dyn[s.term] if s.term in dyn else self.M[s.term]  # type: ignore[index]
                 v = TNORMS[s.implication].raw(D[:, k:k + 1], mu)  # type: ignore[attr-defined,index]
+                if first:
+                    y, first = np.broadcast_to(v, (n, res)), False
+                    continue
                 new = agg(y, v)
                 y = new if mask is None else np.where(mask[:, k:k + 1], new, y)
         else:

@@ -58,3 +58,35 @@ def test_ramps_overlapping_everywhere() -> None:
 def test_three_overlapping_products_not_applicable() -> None:
     M = np.stack([_tri(0, .5, 1), _tri(.2, .5, .8), _tri(.4, .6, 1)])
     assert AnalyticCentroid.build(X, M, "algebraic_product") is None
+
+
+def test_first_slot_without_aggregation_is_bit_identical() -> None:
+    """Outputs whose aggregation keeps 0 as identity skip aggregating the first slot into the
+    empty set; the result is the same to the last bit as aggregating it."""
+    from pathlib import Path
+
+    import fuzzylite as fl
+
+    import fuzzydsl
+
+    root = Path(fl.__file__).parent / "examples" / "mamdani"
+    rng = np.random.default_rng(3)
+    seen = 0
+    for f in sorted(root.rglob("*.fll")):
+        ev = fuzzydsl.compile(fuzzydsl.load(str(f)), target="numpy")
+        outs = getattr(ev, "_outs", [])
+        if not any(o.zero_start for o in outs):
+            continue
+        seen += 1
+        lo = np.array([v.minimum for v in ev.system.inputs])
+        hi = np.array([v.maximum for v in ev.system.inputs])
+        X = lo + (hi - lo) * rng.random((300, len(lo)))
+        fast = ev.evaluate(X), [ev.evaluate(r) for r in X[:5]]
+        for o in outs:
+            o.zero_start = False
+        slow = ev.evaluate(X), [ev.evaluate(r) for r in X[:5]]
+        assert np.array_equal(fast[0], slow[0], equal_nan=True), f.name
+        for a, b in zip(fast[1], slow[1], strict=True):
+            assert np.array_equal(a, b, equal_nan=True), f.name
+    assert seen >= 3
+
