@@ -169,7 +169,11 @@ def run_path_following(
         cstate, motor = ctrl.reset(1, Target(pos_d[first], pitch_d[first], yaw_d[first]))
         ctrl.plan(cstate.q_pref[0], pos_d, pitch_d, yaw_d)  # the model-based IK, beforehand
     else:
-        cstate, motor = ctrl.reset(1)
+        toward = None
+        if ctrl.settings.shape_towards_path:
+            scored = pos_d[t >= 0.0]
+            toward = scored[int(np.argmax(np.hypot(scored[:, 0], scored[:, 1])))]
+        cstate, motor = ctrl.reset(1, toward)
     n = len(t)
     # NaN where the run stopped early (a diverged plant)
     actual = np.full((n, 3), np.nan)

@@ -85,7 +85,11 @@ def test_helix_and_steps_paths(ws) -> None:
     assert check_path(ws, h.position_mm)["outside"] == 0
     s = P.steps()
     jumps = P.step_times(s)
-    assert len(jumps) == 5
+    assert len(jumps) == 6
+    moves = np.diff(np.asarray(P.STEP_POINTS), axis=0)
+    # every direction: +-X, +-Y, +-Z once each
+    assert sorted(map(tuple, np.sign(moves).astype(int))) == sorted(
+        [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)])
     sizes = [np.linalg.norm(s.sample(t + 0.01)[0] - s.sample(t - 0.01)[0]) for t in jumps]
     assert np.allclose(sizes, 5.0)
     assert check_path(ws, s.position_mm)["outside"] == 0
@@ -110,6 +114,12 @@ def test_step_metrics_on_a_synthetic_response() -> None:
     assert m["settling_time_s"] == pytest.approx(last_bad + 0.01, abs=0.011)
     assert m["overshoot_mm"] == pytest.approx((act[after, 0] - 5.0).max(), abs=1e-9)
     assert m["steady_state_error_mm"] < 0.01
+    # the synthetic response stays on the line of the step; move it off by 0.4 mm in y
+    act[after, 1] = 0.4 * np.exp(-tau)
+    res = RunResult("flc", "x", t, des, act, act, np.linalg.norm(act - des, axis=1),
+                    t * 0, t * 0, t * 0, t * 0, [], None, 0.0)
+    (m,) = step_metrics(res, np.array([5.0]))
+    assert m["lateral_mm"] == pytest.approx(0.4, abs=0.01)
 
 
 def test_flc_steps_settle_within_3s_without_overshoot() -> None:
@@ -119,6 +129,8 @@ def test_flc_steps_settle_within_3s_without_overshoot() -> None:
         assert m["settling_time_s"] is not None and m["settling_time_s"] <= 3.0, m
         assert m["overshoot_mm"] <= 1.0, m
         assert m["steady_state_error_mm"] < 0.3, m
+        # no swing off the step's line beyond 1 mm either (Z steps moved X/Y by 1.6 mm)
+        assert m["lateral_mm"] <= 1.0, m
 
 
 def lissajous() -> P.TipPath:
@@ -188,6 +200,13 @@ def test_path_suite_reports_a_csv_outside_the_workspace_before_the_run(
     assert [s["index"] for s in entry["workspace"]["outside_samples"]] == below
     assert entry["workspace"]["max_shortfall_mm"] == pytest.approx(lo - 156.0, abs=1e-6)
     assert entry["controllers"]["flc"]["rmse_mm"] is not None   # run as given, not clipped
+    # --json per path: OUT.<path>.json beside the summary, with the time series
+    assert entry["json"] == "s.low.json"
+    one = json.loads((tmp_path / "s.low.json").read_text())
+    assert one["path"] == "low" and one["workspace"] == entry["workspace"]
+    ser = one["series"]["flc"]
+    assert len(ser["t_s"]) == len(ser["actual_mm"]) == len(ser["error_mm"]) >= 40
+    assert np.allclose(np.diff(ser["t_s"]), 0.1, atol=1e-6)
 
 
 @pytest.mark.slow
@@ -209,7 +228,9 @@ def test_path_suite_command(tmp_path: Path, capsys: pytest.CaptureFixture) -> No
     low = data["paths"][-1]["workspace"]
     assert low["outside"] >= 2 and low["max_shortfall_mm"] > 1.5
     assert data["paths"][1]["workspace"]["outside"] == 0
-    assert len(data["paths"][0]["controllers"]["flc"]["step_response"]) == 5
+    assert len(data["paths"][0]["controllers"]["flc"]["step_response"]) == 6
+    for e in data["paths"]:
+        assert (tmp_path / e["json"]).exists()
     rand = data["paths"][1]["controllers"]
     assert rand["flc"]["rmse_mm"] <= 0.2 and rand["flc"]["rmse_mm"] < rand["pcc"]["rmse_mm"]
     assert captured.err.index("OUTSIDE") < captured.err.index("running")
@@ -290,3 +311,26 @@ def test_flc_follows_the_descending_helix_better_than_pcc() -> None:
     flc = run_path_following(ROBOT, path, "flc").metrics["rmse_mm"]
     pcc = run_path_following(ROBOT, path, "pcc").metrics["rmse_mm"]
     assert flc <= 0.2 and flc < pcc, (flc, pcc)
+
+
+@pytest.mark.slow
+def test_whole_workspace_path_is_followed_with_the_shape_chosen_for_it(ws) -> None:
+    """Random path over the whole upright workspace (seed 1: out to rho 94 mm, z down to
+    121 mm on the -X/-Y side). With the YAML's delta (middle bending to +X/+Y) the middle bends
+    away from the tip's side there, Table III's middle rows push Z the wrong way and the tip
+    lags by millimetres (4.4 mm RMSE; it diverged before the Z terms yielded to X/Y); with the
+    delta signs chosen towards the path's far side it follows (0.91 mm)."""
+    from dataclasses import replace
+
+    from fuzzydsl.control.flc import FuzzyController
+
+    path = P.random_waypoints(ROBOT, 1, workspace=ws, max_rho_mm=None)
+    assert check_path(ws, path.position_mm)["outside"] == 0
+    assert np.hypot(path.position_mm[:, 0], path.position_mm[:, 1]).max() > 90.0
+    ctrl = FuzzyController(ROBOT)
+    res = run_path_following(ROBOT, path, "flc", ctrl=ctrl)
+    assert not res.metrics["diverged"] and res.metrics["rmse_mm"] < 1.0, res.metrics
+    fixed = FuzzyController(ROBOT, evaluator=ctrl.evaluator,
+                            settings=replace(ctrl.settings, shape_towards_path=False))
+    rmse_fixed = run_path_following(ROBOT, path, "flc", ctrl=fixed).metrics["rmse_mm"]
+    assert rmse_fixed > 3 * res.metrics["rmse_mm"]
