@@ -26,9 +26,24 @@ the maximum of each sub-interval's quadratic (ends or vertex); the smallest/larg
 it is attained, and for the mean the measure-weighted mean of the maximal set (the mean of its
 points when it has no length). Within ``1e-12`` of the maximum counts as maximal.
 
-Outside these conditions (Gaussian, bell, sigmoid, cosine... terms; algebraic/bounded sums;
-function terms; infinite ranges) :func:`lower` raises :class:`FzError` saying why: those
-integrals have no closed form here, use a resolution.
+Terms with no closed form here (Gaussian, bell, sigmoid, cosine, spike, semi-ellipse... and a
+Π-shape whose flanks overlap) are replaced by a piecewise-quadratic interpolant, built once
+at lowering by adaptive bisection until it is within :data:`QUADRATURE_TOL` (times the term's
+height) of the term at 17 points of every piece; pieces where the term stays below that are
+0. Everything above then holds for the interpolant, so the one error is that of the
+memberships, ``eps`` = :data:`QUADRATURE_TOL` x height (checked at those points, not proven
+between them). Since ``I`` and ``maximum`` are 1-Lipschitz in ``mu`` (a sum: K-Lipschitz for K
+activations), ``|y~ - y| <= K eps`` and the centroid moves by at most
+
+    |c~ - c| = |int (x - c) (y~ - y) dx| / int y~ <= K eps (hi - lo)^2 / int y~
+
+(:func:`centroid_bound`), i.e. ``K eps (hi - lo) / mean(y~)`` of the range: about 1e-8 of it
+for a set of mean height 0.1. The bisector and the maxima are those of the interpolant (no
+bound in ``x``: a flat top may move anywhere along it). A term the interpolant cannot follow
+in :data:`MAX_APPROX_PIECES` pieces (a jump, an unbounded slope) is refused.
+
+Outside these conditions (algebraic/bounded sums; function and Takagi-Sugeno terms; infinite
+ranges) :func:`lower` raises :class:`FzError` saying why: use a resolution.
 """
 
 from __future__ import annotations
@@ -56,6 +71,12 @@ EXACT_AGGREGATIONS = ("maximum", "unbounded_sum")
 GL2 = (0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0))
 #: relative tolerance of "equal to the maximum" for the maxima defuzzifiers
 MAX_TOL = 1e-12
+#: largest error (times the term's height) of the interpolant of a term with no closed form
+QUADRATURE_TOL = 1e-8
+#: most pieces one term's interpolant may have
+MAX_APPROX_PIECES = 4096
+#: kinds that are no function of the output's x alone (no integral to approximate)
+NOT_APPROXIMABLE = frozenset({"constant", "linear", "function"})
 
 
 def breakpoints(term: ir.Term) -> list[float]:
@@ -97,6 +118,8 @@ class ExactForm:
     maximum: float
     pieces: tuple[Piece, ...]
     terms: tuple[str, ...]
+    #: the largest membership error of the pieces (0: closed form; see the module docstring)
+    tolerance: float = 0.0
 
 
 def _why_not(o: ir.OutputVariable, implications: Sequence[str]) -> str | None:
@@ -110,55 +133,153 @@ def _why_not(o: ir.OutputVariable, implications: Sequence[str]) -> str | None:
             return (f"implication '{imp}' (exact integration supports "
                     f"{', '.join(EXACT_IMPLICATIONS)})")
     for t in o.terms:
-        if t.kind not in PIECEWISE_POLYNOMIAL:
-            return f"term '{t.name}' is a {t.kind}, not piecewise polynomial (no closed form)"
-        if t.kind == "pi_shape" and float(t.params[1]) > float(t.params[2]):
-            return f"term '{t.name}': a pi_shape whose flanks overlap is of degree 4"
+        if t.kind in NOT_APPROXIMABLE and not closed_form(t):
+            return f"term '{t.name}' is a {t.kind} term, not a fuzzy set of the output"
         if not all(math.isfinite(float(v)) or t.kind in ("triangle", "trapezoid")
                    for v in t.params):
             return f"term '{t.name}' has infinite parameters"
     return None
 
 
-def _fit(term: ir.Term, lo: float, hi: float) -> tuple[float, float, float]:
-    """The term's quadratic on ``[lo, hi]`` in ``t = x - lo``, interpolated at interior
-    points (so a jump at an end does not matter), checked at two more."""
-    deg = PIECEWISE_POLYNOMIAL[term.kind]
-    h = hi - lo
-    ts = np.array([0.25, 0.5, 0.75]) * h
+def closed_form(term: ir.Term) -> bool:
+    """Whether the term is a polynomial of degree <= 2 between its breakpoints."""
+    if term.kind not in PIECEWISE_POLYNOMIAL:
+        return False
+    return not (term.kind == "pi_shape" and float(term.params[1]) > float(term.params[2]))
+
+
+def _membership(term: ir.Term, x: Array) -> Array:
     with np.errstate(all="ignore"):
-        mu = np.asarray(term_membership(term, lo + ts), dtype=float).reshape(-1)
-        if mu.size == 1:
-            mu = np.repeat(mu, 3)
+        mu = np.asarray(term_membership(term, x), dtype=float)
+    return np.broadcast_to(mu, x.shape).copy()
+
+
+def _interpolants(term: ir.Term, a: Array, b: Array) -> tuple[Array, Array, Array]:
+    """Per piece ``[a_i, b_i]``: the quadratic through the term at a quarter, half and three
+    quarters (``(n, 3)`` coefficients in ``t = x - a_i``), its largest error at 17 points of
+    the piece (ends included; inf where the term is not finite) and the term's largest
+    magnitude there."""
+    h = (b - a)[:, None]
+    ts = np.array([0.25, 0.5, 0.75])[None, :] * h
+    mu = _membership(term, a[:, None] + ts)
+    d1 = (mu[:, 1] - mu[:, 0]) / (ts[:, 1] - ts[:, 0])
+    d2 = (mu[:, 2] - mu[:, 1]) / (ts[:, 2] - ts[:, 1])
+    c2 = (d2 - d1) / (ts[:, 2] - ts[:, 0])
+    c1 = d1 - c2 * (ts[:, 0] + ts[:, 1])
+    c0 = mu[:, 0] - c1 * ts[:, 0] - c2 * ts[:, 0] ** 2
+    check = np.linspace(0.0, 1.0, 17)[None, :] * h
+    want = _membership(term, a[:, None] + check)
+    with np.errstate(all="ignore"):
+        err = np.abs(c0[:, None] + check * (c1[:, None] + check * c2[:, None]) - want)
+        err = np.where(np.isfinite(want) & np.isfinite(err), err, np.inf).max(axis=1)
+        big = np.abs(want).max(axis=1)
+    return np.stack([c0, c1, c2], axis=1), err, big
+
+
+def approximate(term: ir.Term, lo: float, hi: float
+                ) -> list[tuple[float, float, tuple[float, float, float]]]:
+    """A piecewise-quadratic interpolant of a term with no closed form on ``[lo, hi]``:
+    ``(a, b, (c0, c1, c2))`` pieces (``t = x - a``) within ``QUADRATURE_TOL x height`` of it at
+    17 points of each piece, 0 where the term and the quadratic stay below half that. Starts
+    from 64 equal pieces cut also at every parameter inside the range (centres, ends), then
+    halves the pieces that are not yet close enough, all of one round at once."""
+    eps = QUADRATURE_TOL * max(abs(float(term.height)), 1e-300)
+    cuts = set(np.linspace(lo, hi, 65).tolist())
+    cuts.update(float(v) for v in term.params if lo < float(v) < hi)
+    edges = np.array(sorted(cuts))
+    a, b = edges[:-1], edges[1:]
+    done: list[tuple[float, float, tuple[float, float, float]]] = []
+    while a.size:
+        c, err, big = _interpolants(term, a, b)
+        ok = err <= eps
+        w = b - a
+        zero = ok & (big <= 0.5 * eps) & (
+            np.abs(c[:, 0]) + np.abs(c[:, 1]) * w + np.abs(c[:, 2]) * w * w <= 0.5 * eps)
+        for i in np.flatnonzero(ok):
+            coef = (0.0, 0.0, 0.0) if zero[i] else tuple(float(v) for v in c[i])
+            done.append((float(a[i]), float(b[i]), coef))  # type: ignore[arg-type]
+        a, b = a[~ok], b[~ok]
+        m = 0.5 * (a + b)
+        stuck = ~((a < m) & (m < b))
+        if np.any(stuck) or len(done) + 2 * a.size > MAX_APPROX_PIECES:
+            where = float(a[np.argmax(stuck)]) if np.any(stuck) else float(a[0])
+            raise FzError(f"term '{term.name}' ({term.kind}) has no piecewise-quadratic "
+                          f"interpolant within {QUADRATURE_TOL:g} of its height in "
+                          f"{MAX_APPROX_PIECES} pieces (near x = {where!r})", term.span,
+                          hint="use a resolution instead of 'exact'")
+        a, b = np.concatenate([a, m]), np.concatenate([m, b])
+    done.sort(key=lambda p: p[0])
+    return done
+
+
+def _pieces_of(approx: list[tuple[float, float, tuple[float, float, float]]], lo: Array,
+               hi: Array) -> Array:
+    """The interpolant on each ``[lo_i, hi_i]`` (each inside one of its pieces) in
+    ``t = x - lo_i`` (``(n, 3)``)."""
+    starts = np.array([p[0] for p in approx])
+    ends = np.array([p[1] for p in approx])
+    coef = np.array([p[2] for p in approx], dtype=float).reshape(-1, 3)
+    k = np.maximum(np.searchsorted(starts, lo, side="right") - 1, 0)
+    assert np.all((starts[k] <= lo) & (hi <= ends[k]))
+    s = lo - starts[k]
+    c0, c1, c2 = coef[k, 0], coef[k, 1], coef[k, 2]
+    # c0 + c1 u + c2 u^2 in t = u - s
+    return np.stack([c0 + s * (c1 + s * c2), c1 + 2.0 * c2 * s, c2], axis=1)
+
+
+def centroid_bound(form: ExactForm, area: Array, activations: int = 1) -> Array:
+    """The stated bound on the error of the exact centroid (in x) from the interpolated
+    terms: ``activations x tolerance x (hi - lo)^2 / area`` (0 for a closed form; pass the
+    number of activations for a sum, 1 for maximum)."""
+    with np.errstate(all="ignore"):
+        w = form.maximum - form.minimum
+        return np.where(form.tolerance > 0.0,
+                        activations * form.tolerance * w * w / np.asarray(area, dtype=float),
+                        0.0)
+
+
+def _fit(term: ir.Term, lo: Array, hi: Array) -> Array:
+    """The closed-form term's quadratic on each ``[lo_i, hi_i]`` in ``t = x - lo_i``
+    (``(n, 3)``), interpolated at interior points (so a jump at an end does not matter),
+    checked at two more."""
+    deg = PIECEWISE_POLYNOMIAL[term.kind]
+    h = (hi - lo)[:, None]
+    ts = np.array([0.25, 0.5, 0.75])[None, :] * h
+    mu = _membership(term, lo[:, None] + ts)
     if not np.all(np.isfinite(mu)):
-        raise FzError(f"term '{term.name}' is not finite on [{lo!r}, {hi!r}]", term.span)
+        bad = int(np.flatnonzero(~np.all(np.isfinite(mu), axis=1))[0])
+        raise FzError(f"term '{term.name}' is not finite on [{lo[bad]!r}, {hi[bad]!r}]",
+                      term.span)
+    zero = np.zeros(len(lo))
     if deg == 0:
-        c = (float(mu[1]), 0.0, 0.0)
+        c = np.stack([mu[:, 1], zero, zero], axis=1)
     elif deg == 1:
-        c1 = (mu[2] - mu[0]) / (ts[2] - ts[0])
-        c = (float(mu[1] - c1 * ts[1]), float(c1), 0.0)
+        c1 = (mu[:, 2] - mu[:, 0]) / (ts[:, 2] - ts[:, 0])
+        c = np.stack([mu[:, 1] - c1 * ts[:, 1], c1, zero], axis=1)
     else:
         # Newton form through the three points, expanded
-        d1 = (mu[1] - mu[0]) / (ts[1] - ts[0])
-        d2 = (mu[2] - mu[1]) / (ts[2] - ts[1])
-        c2 = (d2 - d1) / (ts[2] - ts[0])
-        c1 = d1 - c2 * (ts[0] + ts[1])
-        c0 = mu[0] - c1 * ts[0] - c2 * ts[0] ** 2
-        c = (float(c0), float(c1), float(c2))
-    check = np.array([0.1, 0.9]) * h
-    with np.errstate(all="ignore"):
-        want = np.asarray(term_membership(term, lo + check), dtype=float).reshape(-1)
-    got = c[0] + c[1] * check + c[2] * check ** 2
-    scale = 1.0 + float(np.max(np.abs(mu)))
-    if not np.all(np.abs(got - want) <= 1e-9 * scale):
+        d1 = (mu[:, 1] - mu[:, 0]) / (ts[:, 1] - ts[:, 0])
+        d2 = (mu[:, 2] - mu[:, 1]) / (ts[:, 2] - ts[:, 1])
+        c2 = (d2 - d1) / (ts[:, 2] - ts[:, 0])
+        c1 = d1 - c2 * (ts[:, 0] + ts[:, 1])
+        c0 = mu[:, 0] - c1 * ts[:, 0] - c2 * ts[:, 0] ** 2
+        c = np.stack([c0, c1, c2], axis=1)
+    check = np.array([0.1, 0.9])[None, :] * h
+    want = _membership(term, lo[:, None] + check)
+    got = c[:, :1] + check * (c[:, 1:2] + check * c[:, 2:3])
+    scale = 1.0 + np.max(np.abs(mu), axis=1, keepdims=True)
+    bad = ~np.all(np.abs(got - want) <= 1e-9 * scale, axis=1)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
         raise FzError(f"term '{term.name}' is not a polynomial of degree {deg} on "
-                      f"[{lo!r}, {hi!r}]", term.span)
+                      f"[{lo[i]!r}, {hi[i]!r}]", term.span)
     return c
 
 
 def lower(o: ir.OutputVariable, implications: Sequence[str]) -> ExactForm:
     """The pieces of output ``o`` for exact integration (``implications``: those of the rule
-    blocks that conclude on it). Raises :class:`FzError` where no closed form applies."""
+    blocks that conclude on it); terms with no closed form by their interpolant. Raises
+    :class:`FzError` where neither applies."""
     why = _why_not(o, implications)
     if why is not None:
         raise FzError(f"output '{o.name}' cannot be integrated exactly: {why}",
@@ -166,17 +287,26 @@ def lower(o: ir.OutputVariable, implications: Sequence[str]) -> ExactForm:
                       hint="use a resolution instead of 'exact'")
     lo, hi = float(o.minimum), float(o.maximum)
     cuts = {lo, hi}
-    for t in o.terms:
-        cuts.update(b for b in breakpoints(t) if lo < b < hi)
-    edges = sorted(cuts)
+    approx = {}
+    tol = 0.0
+    for j, t in enumerate(o.terms):
+        if closed_form(t):
+            cuts.update(b for b in breakpoints(t) if lo < b < hi)
+        else:
+            approx[j] = approximate(t, lo, hi)
+            cuts.update(p[0] for p in approx[j])
+            tol = max(tol, QUADRATURE_TOL * abs(float(t.height)))
+    edges = np.array(sorted(cuts))
+    a, b = edges[:-1], edges[1:]
+    a, b = a[b > a], b[b > a]
+    per_term = [_pieces_of(approx[j], a, b) if j in approx else _fit(t, a, b)
+                for j, t in enumerate(o.terms)]
     pieces = []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        if not b > a:
-            continue
-        coef = tuple(_fit(t, a, b) for t in o.terms)
+    for i in range(len(a)):
+        coef = tuple((float(c[i, 0]), float(c[i, 1]), float(c[i, 2])) for c in per_term)
         zero = tuple(c == (0.0, 0.0, 0.0) for c in coef)
-        pieces.append(Piece(a, b, coef, zero))
-    return ExactForm(lo, hi, tuple(pieces), tuple(t.name for t in o.terms))
+        pieces.append(Piece(float(a[i]), float(b[i]), coef, zero))
+    return ExactForm(lo, hi, tuple(pieces), tuple(t.name for t in o.terms), tol)
 
 
 # ------------------------------------------------------------------ run time (NumPy)

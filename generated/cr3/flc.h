@@ -90,6 +90,11 @@ static cr3_flc_real cr3_flc_fz_min(cr3_flc_real a, cr3_flc_real b)
 {
     return (isnan(a) || isnan(b)) ? ((cr3_flc_real)NAN) : (a < b ? a : b);
 }
+/* an activation degree as NumPy sanitises it: NaN -> 0, +inf -> 1, -inf -> 0 */
+static cr3_flc_real cr3_flc_fz_fire(cr3_flc_real t)
+{
+    return isnan(t) ? 0.0 : (isinf(t) ? (t > 0.0 ? 1.0 : 0.0) : t);
+}
 /* s_shape(s, e): 0 .. 2((x-s)/(e-s))^2 .. 1 - 2((x-e)/(e-s))^2 .. 1 (NaN point: 1, caller masks) */
 static cr3_flc_real cr3_flc_fz_s_curve(cr3_flc_real x, cr3_flc_real s, cr3_flc_real e)
 {
@@ -178,117 +183,117 @@ CR3_FLC_API void cr3_flc_eval(const cr3_flc_real *in, cr3_flc_real *out)
     /* if (e_x is N and dl5 is N) and x_a is P then ddl1 is P and ddl5 is N */
     const cr3_flc_real t1 = cr3_flc_fz_min(m0_0, m9_1);
     const cr3_flc_real t2 = cr3_flc_fz_min(t1, m5_2);
-    const cr3_flc_real e3 = isnan(t2) ? 0.0 : (isinf(t2) ? (t2 > 0.0 ? 1.0 : 0.0) : t2);
+    const cr3_flc_real e3 = cr3_flc_fz_fire(t2);
     /* if (e_x is N and dl5 is N) and x_a is N then ddl1 is P and ddl5 is P */
     const cr3_flc_real t6 = cr3_flc_fz_min(t1, m5_3);
-    const cr3_flc_real e7 = isnan(t6) ? 0.0 : (isinf(t6) ? (t6 > 0.0 ? 1.0 : 0.0) : t6);
+    const cr3_flc_real e7 = cr3_flc_fz_fire(t6);
     /* if (e_x is P and dl5 is N) and x_a is P then ddl1 is N and ddl5 is P */
     const cr3_flc_real t9 = cr3_flc_fz_min(m0_4, m9_1);
     const cr3_flc_real t10 = cr3_flc_fz_min(t9, m5_2);
-    const cr3_flc_real e11 = isnan(t10) ? 0.0 : (isinf(t10) ? (t10 > 0.0 ? 1.0 : 0.0) : t10);
+    const cr3_flc_real e11 = cr3_flc_fz_fire(t10);
     /* if (e_x is P and dl5 is N) and x_a is N then ddl1 is N and ddl5 is N */
     const cr3_flc_real t14 = cr3_flc_fz_min(t9, m5_3);
-    const cr3_flc_real e15 = isnan(t14) ? 0.0 : (isinf(t14) ? (t14 > 0.0 ? 1.0 : 0.0) : t14);
+    const cr3_flc_real e15 = cr3_flc_fz_fire(t14);
     /* if (e_x is N and dl5 is P) and x_a is P then ddl1 is P and ddl5 is P */
     const cr3_flc_real t17 = cr3_flc_fz_min(m0_0, m9_5);
     const cr3_flc_real t18 = cr3_flc_fz_min(t17, m5_2);
-    const cr3_flc_real e19 = isnan(t18) ? 0.0 : (isinf(t18) ? (t18 > 0.0 ? 1.0 : 0.0) : t18);
+    const cr3_flc_real e19 = cr3_flc_fz_fire(t18);
     /* if (e_x is N and dl5 is P) and x_a is N then ddl1 is P and ddl5 is N */
     const cr3_flc_real t22 = cr3_flc_fz_min(t17, m5_3);
-    const cr3_flc_real e23 = isnan(t22) ? 0.0 : (isinf(t22) ? (t22 > 0.0 ? 1.0 : 0.0) : t22);
+    const cr3_flc_real e23 = cr3_flc_fz_fire(t22);
     /* if (e_x is P and dl5 is P) and x_a is P then ddl1 is N and ddl5 is N */
     const cr3_flc_real t25 = cr3_flc_fz_min(m0_4, m9_5);
     const cr3_flc_real t26 = cr3_flc_fz_min(t25, m5_2);
-    const cr3_flc_real e27 = isnan(t26) ? 0.0 : (isinf(t26) ? (t26 > 0.0 ? 1.0 : 0.0) : t26);
+    const cr3_flc_real e27 = cr3_flc_fz_fire(t26);
     /* if (e_x is P and dl5 is P) and x_a is N then ddl1 is N and ddl5 is P */
     const cr3_flc_real t30 = cr3_flc_fz_min(t25, m5_3);
-    const cr3_flc_real e31 = isnan(t30) ? 0.0 : (isinf(t30) ? (t30 > 0.0 ? 1.0 : 0.0) : t30);
+    const cr3_flc_real e31 = cr3_flc_fz_fire(t30);
     /* if (e_y is N and dl6 is N) and y_a is P then ddl2 is P and ddl6 is N */
     const cr3_flc_real t33 = cr3_flc_fz_min(m1_6, m10_7);
     const cr3_flc_real t34 = cr3_flc_fz_min(t33, m6_8);
-    const cr3_flc_real e35 = isnan(t34) ? 0.0 : (isinf(t34) ? (t34 > 0.0 ? 1.0 : 0.0) : t34);
+    const cr3_flc_real e35 = cr3_flc_fz_fire(t34);
     /* if (e_y is N and dl6 is N) and y_a is N then ddl2 is P and ddl6 is P */
     const cr3_flc_real t38 = cr3_flc_fz_min(t33, m6_9);
-    const cr3_flc_real e39 = isnan(t38) ? 0.0 : (isinf(t38) ? (t38 > 0.0 ? 1.0 : 0.0) : t38);
+    const cr3_flc_real e39 = cr3_flc_fz_fire(t38);
     /* if (e_y is P and dl6 is N) and y_a is P then ddl2 is N and ddl6 is P */
     const cr3_flc_real t41 = cr3_flc_fz_min(m1_10, m10_7);
     const cr3_flc_real t42 = cr3_flc_fz_min(t41, m6_8);
-    const cr3_flc_real e43 = isnan(t42) ? 0.0 : (isinf(t42) ? (t42 > 0.0 ? 1.0 : 0.0) : t42);
+    const cr3_flc_real e43 = cr3_flc_fz_fire(t42);
     /* if (e_y is P and dl6 is N) and y_a is N then ddl2 is N and ddl6 is N */
     const cr3_flc_real t46 = cr3_flc_fz_min(t41, m6_9);
-    const cr3_flc_real e47 = isnan(t46) ? 0.0 : (isinf(t46) ? (t46 > 0.0 ? 1.0 : 0.0) : t46);
+    const cr3_flc_real e47 = cr3_flc_fz_fire(t46);
     /* if (e_y is N and dl6 is P) and y_a is P then ddl2 is P and ddl6 is P */
     const cr3_flc_real t49 = cr3_flc_fz_min(m1_6, m10_11);
     const cr3_flc_real t50 = cr3_flc_fz_min(t49, m6_8);
-    const cr3_flc_real e51 = isnan(t50) ? 0.0 : (isinf(t50) ? (t50 > 0.0 ? 1.0 : 0.0) : t50);
+    const cr3_flc_real e51 = cr3_flc_fz_fire(t50);
     /* if (e_y is N and dl6 is P) and y_a is N then ddl2 is P and ddl6 is N */
     const cr3_flc_real t54 = cr3_flc_fz_min(t49, m6_9);
-    const cr3_flc_real e55 = isnan(t54) ? 0.0 : (isinf(t54) ? (t54 > 0.0 ? 1.0 : 0.0) : t54);
+    const cr3_flc_real e55 = cr3_flc_fz_fire(t54);
     /* if (e_y is P and dl6 is P) and y_a is P then ddl2 is N and ddl6 is N */
     const cr3_flc_real t57 = cr3_flc_fz_min(m1_10, m10_11);
     const cr3_flc_real t58 = cr3_flc_fz_min(t57, m6_8);
-    const cr3_flc_real e59 = isnan(t58) ? 0.0 : (isinf(t58) ? (t58 > 0.0 ? 1.0 : 0.0) : t58);
+    const cr3_flc_real e59 = cr3_flc_fz_fire(t58);
     /* if (e_y is P and dl6 is P) and y_a is N then ddl2 is N and ddl6 is P */
     const cr3_flc_real t62 = cr3_flc_fz_min(t57, m6_9);
-    const cr3_flc_real e63 = isnan(t62) ? 0.0 : (isinf(t62) ? (t62 > 0.0 ? 1.0 : 0.0) : t62);
+    const cr3_flc_real e63 = cr3_flc_fz_fire(t62);
     /* rule block position_z: general */
     /* if e_z is P and dl1 is N then ddlz1 is P */
     const cr3_flc_real t65 = cr3_flc_fz_min(m2_12, m7_13);
-    const cr3_flc_real e66 = isnan(t65) ? 0.0 : (isinf(t65) ? (t65 > 0.0 ? 1.0 : 0.0) : t65);
+    const cr3_flc_real e66 = cr3_flc_fz_fire(t65);
     /* if e_z is P and dl2 is N then ddlz2 is P */
     const cr3_flc_real t67 = cr3_flc_fz_min(m2_12, m8_14);
-    const cr3_flc_real e68 = isnan(t67) ? 0.0 : (isinf(t67) ? (t67 > 0.0 ? 1.0 : 0.0) : t67);
+    const cr3_flc_real e68 = cr3_flc_fz_fire(t67);
     /* if e_z is P and dl5 is N then ddlz5 is P */
     const cr3_flc_real t69 = cr3_flc_fz_min(m2_12, m9_1);
-    const cr3_flc_real e70 = isnan(t69) ? 0.0 : (isinf(t69) ? (t69 > 0.0 ? 1.0 : 0.0) : t69);
+    const cr3_flc_real e70 = cr3_flc_fz_fire(t69);
     /* if e_z is P and dl6 is N then ddlz6 is P */
     const cr3_flc_real t71 = cr3_flc_fz_min(m2_12, m10_7);
-    const cr3_flc_real e72 = isnan(t71) ? 0.0 : (isinf(t71) ? (t71 > 0.0 ? 1.0 : 0.0) : t71);
+    const cr3_flc_real e72 = cr3_flc_fz_fire(t71);
     /* if e_z is P and dl1 is P then ddlz1 is N */
     const cr3_flc_real t73 = cr3_flc_fz_min(m2_12, m7_15);
-    const cr3_flc_real e74 = isnan(t73) ? 0.0 : (isinf(t73) ? (t73 > 0.0 ? 1.0 : 0.0) : t73);
+    const cr3_flc_real e74 = cr3_flc_fz_fire(t73);
     /* if e_z is P and dl2 is P then ddlz2 is N */
     const cr3_flc_real t75 = cr3_flc_fz_min(m2_12, m8_16);
-    const cr3_flc_real e76 = isnan(t75) ? 0.0 : (isinf(t75) ? (t75 > 0.0 ? 1.0 : 0.0) : t75);
+    const cr3_flc_real e76 = cr3_flc_fz_fire(t75);
     /* if e_z is P and dl5 is P then ddlz5 is N */
     const cr3_flc_real t77 = cr3_flc_fz_min(m2_12, m9_5);
-    const cr3_flc_real e78 = isnan(t77) ? 0.0 : (isinf(t77) ? (t77 > 0.0 ? 1.0 : 0.0) : t77);
+    const cr3_flc_real e78 = cr3_flc_fz_fire(t77);
     /* if e_z is P and dl6 is P then ddlz6 is N */
     const cr3_flc_real t79 = cr3_flc_fz_min(m2_12, m10_11);
-    const cr3_flc_real e80 = isnan(t79) ? 0.0 : (isinf(t79) ? (t79 > 0.0 ? 1.0 : 0.0) : t79);
+    const cr3_flc_real e80 = cr3_flc_fz_fire(t79);
     /* if e_z is N and dl1 is N then ddlz1 is N */
     const cr3_flc_real t81 = cr3_flc_fz_min(m2_17, m7_13);
-    const cr3_flc_real e82 = isnan(t81) ? 0.0 : (isinf(t81) ? (t81 > 0.0 ? 1.0 : 0.0) : t81);
+    const cr3_flc_real e82 = cr3_flc_fz_fire(t81);
     /* if e_z is N and dl2 is N then ddlz2 is N */
     const cr3_flc_real t83 = cr3_flc_fz_min(m2_17, m8_14);
-    const cr3_flc_real e84 = isnan(t83) ? 0.0 : (isinf(t83) ? (t83 > 0.0 ? 1.0 : 0.0) : t83);
+    const cr3_flc_real e84 = cr3_flc_fz_fire(t83);
     /* if e_z is N and dl5 is N then ddlz5 is N */
     const cr3_flc_real t85 = cr3_flc_fz_min(m2_17, m9_1);
-    const cr3_flc_real e86 = isnan(t85) ? 0.0 : (isinf(t85) ? (t85 > 0.0 ? 1.0 : 0.0) : t85);
+    const cr3_flc_real e86 = cr3_flc_fz_fire(t85);
     /* if e_z is N and dl6 is N then ddlz6 is N */
     const cr3_flc_real t87 = cr3_flc_fz_min(m2_17, m10_7);
-    const cr3_flc_real e88 = isnan(t87) ? 0.0 : (isinf(t87) ? (t87 > 0.0 ? 1.0 : 0.0) : t87);
+    const cr3_flc_real e88 = cr3_flc_fz_fire(t87);
     /* if e_z is N and dl1 is P then ddlz1 is P */
     const cr3_flc_real t89 = cr3_flc_fz_min(m2_17, m7_15);
-    const cr3_flc_real e90 = isnan(t89) ? 0.0 : (isinf(t89) ? (t89 > 0.0 ? 1.0 : 0.0) : t89);
+    const cr3_flc_real e90 = cr3_flc_fz_fire(t89);
     /* if e_z is N and dl2 is P then ddlz2 is P */
     const cr3_flc_real t91 = cr3_flc_fz_min(m2_17, m8_16);
-    const cr3_flc_real e92 = isnan(t91) ? 0.0 : (isinf(t91) ? (t91 > 0.0 ? 1.0 : 0.0) : t91);
+    const cr3_flc_real e92 = cr3_flc_fz_fire(t91);
     /* if e_z is N and dl5 is P then ddlz5 is P */
     const cr3_flc_real t93 = cr3_flc_fz_min(m2_17, m9_5);
-    const cr3_flc_real e94 = isnan(t93) ? 0.0 : (isinf(t93) ? (t93 > 0.0 ? 1.0 : 0.0) : t93);
+    const cr3_flc_real e94 = cr3_flc_fz_fire(t93);
     /* if e_z is N and dl6 is P then ddlz6 is P */
     const cr3_flc_real t95 = cr3_flc_fz_min(m2_17, m10_11);
-    const cr3_flc_real e96 = isnan(t95) ? 0.0 : (isinf(t95) ? (t95 > 0.0 ? 1.0 : 0.0) : t95);
+    const cr3_flc_real e96 = cr3_flc_fz_fire(t95);
     /* rule block orientation: general */
     /* if e_yaw is P then ddl9 is P */
-    const cr3_flc_real e97 = isnan(m3_18) ? 0.0 : (isinf(m3_18) ? (m3_18 > 0.0 ? 1.0 : 0.0) : m3_18);
+    const cr3_flc_real e97 = cr3_flc_fz_fire(m3_18);
     /* if e_yaw is N then ddl9 is N */
-    const cr3_flc_real e98 = isnan(m3_19) ? 0.0 : (isinf(m3_19) ? (m3_19 > 0.0 ? 1.0 : 0.0) : m3_19);
+    const cr3_flc_real e98 = cr3_flc_fz_fire(m3_19);
     /* if e_pitch is P then ddl10 is P */
-    const cr3_flc_real e99 = isnan(m4_20) ? 0.0 : (isinf(m4_20) ? (m4_20 > 0.0 ? 1.0 : 0.0) : m4_20);
+    const cr3_flc_real e99 = cr3_flc_fz_fire(m4_20);
     /* if e_pitch is N then ddl10 is N */
-    const cr3_flc_real e100 = isnan(m4_21) ? 0.0 : (isinf(m4_21) ? (m4_21 > 0.0 ? 1.0 : 0.0) : m4_21);
+    const cr3_flc_real e100 = cr3_flc_fz_fire(m4_21);
     /* output 0: ddl1 */
     cr3_flc_real o0;
     cr3_flc_real w101 = (-(cr3_flc_real)INFINITY);

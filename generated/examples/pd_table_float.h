@@ -59,6 +59,11 @@ static pd_table_real pd_table_fz_min(pd_table_real a, pd_table_real b)
 {
     return (isnan(a) || isnan(b)) ? ((pd_table_real)NAN) : (a < b ? a : b);
 }
+/* an activation degree as NumPy sanitises it: NaN -> 0, +inf -> 1, -inf -> 0 */
+static pd_table_real pd_table_fz_fire(pd_table_real t)
+{
+    return isnan(t) ? 0.0f : (isinf(t) ? (t > 0.0f ? 1.0f : 0.0f) : t);
+}
 /* triangle(a, b, c): 0 outside [a, c], rising (x-a)/(b-a), falling (c-x)/(c-b) */
 static pd_table_real pd_table_fz_triangle(pd_table_real x, pd_table_real a, pd_table_real b, pd_table_real c, pd_table_real h)
 {
@@ -113,37 +118,37 @@ PD_TABLE_API void pd_table_eval(const pd_table_real *in, pd_table_real *out)
     /* rule block pd: general */
     /* if error is N and change is N then force is NB */
     const pd_table_real t1 = pd_table_fz_min(m0_0, m1_1);
-    const pd_table_real e2 = isnan(t1) ? 0.0f : (isinf(t1) ? (t1 > 0.0f ? 1.0f : 0.0f) : t1);
+    const pd_table_real e2 = pd_table_fz_fire(t1);
     /* if error is N and change is Z then force is NS */
     const pd_table_real t3 = pd_table_fz_min(m0_0, m1_2);
-    const pd_table_real e4 = isnan(t3) ? 0.0f : (isinf(t3) ? (t3 > 0.0f ? 1.0f : 0.0f) : t3);
+    const pd_table_real e4 = pd_table_fz_fire(t3);
     /* if error is N and change is P then force is Z */
     const pd_table_real t5 = pd_table_fz_min(m0_0, m1_3);
-    const pd_table_real e6 = isnan(t5) ? 0.0f : (isinf(t5) ? (t5 > 0.0f ? 1.0f : 0.0f) : t5);
+    const pd_table_real e6 = pd_table_fz_fire(t5);
     /* if error is Z and change is N then force is NS */
     const pd_table_real t7 = pd_table_fz_min(m0_4, m1_1);
-    const pd_table_real e8 = isnan(t7) ? 0.0f : (isinf(t7) ? (t7 > 0.0f ? 1.0f : 0.0f) : t7);
+    const pd_table_real e8 = pd_table_fz_fire(t7);
     /* if error is Z and change is Z then force is Z */
     const pd_table_real t9 = pd_table_fz_min(m0_4, m1_2);
-    const pd_table_real e10 = isnan(t9) ? 0.0f : (isinf(t9) ? (t9 > 0.0f ? 1.0f : 0.0f) : t9);
+    const pd_table_real e10 = pd_table_fz_fire(t9);
     /* if error is Z and change is P then force is PS */
     const pd_table_real t11 = pd_table_fz_min(m0_4, m1_3);
-    const pd_table_real e12 = isnan(t11) ? 0.0f : (isinf(t11) ? (t11 > 0.0f ? 1.0f : 0.0f) : t11);
+    const pd_table_real e12 = pd_table_fz_fire(t11);
     /* if error is P and change is N then force is Z */
     const pd_table_real t13 = pd_table_fz_min(m0_5, m1_1);
-    const pd_table_real e14 = isnan(t13) ? 0.0f : (isinf(t13) ? (t13 > 0.0f ? 1.0f : 0.0f) : t13);
+    const pd_table_real e14 = pd_table_fz_fire(t13);
     /* if error is P and change is Z then force is PS */
     const pd_table_real t15 = pd_table_fz_min(m0_5, m1_2);
-    const pd_table_real e16 = isnan(t15) ? 0.0f : (isinf(t15) ? (t15 > 0.0f ? 1.0f : 0.0f) : t15);
+    const pd_table_real e16 = pd_table_fz_fire(t15);
     /* if error is P and change is P then force is PB */
     const pd_table_real t17 = pd_table_fz_min(m0_5, m1_3);
-    const pd_table_real e18 = isnan(t17) ? 0.0f : (isinf(t17) ? (t17 > 0.0f ? 1.0f : 0.0f) : t17);
+    const pd_table_real e18 = pd_table_fz_fire(t17);
     /* if error is P then force is PS with 0.5 */
     const pd_table_real d19 = 0.5f * m0_5;
-    const pd_table_real e20 = isnan(d19) ? 0.0f : (isinf(d19) ? (d19 > 0.0f ? 1.0f : 0.0f) : d19);
+    const pd_table_real e20 = pd_table_fz_fire(d19);
     /* if error is N then force is NS with 0.5 */
     const pd_table_real d21 = 0.5f * m0_0;
-    const pd_table_real e22 = isnan(d21) ? 0.0f : (isinf(d21) ? (d21 > 0.0f ? 1.0f : 0.0f) : d21);
+    const pd_table_real e22 = pd_table_fz_fire(d21);
     /* output 0: force */
     pd_table_real o0;
     pd_table_real w23 = (-(pd_table_real)INFINITY);

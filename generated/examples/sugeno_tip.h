@@ -51,6 +51,11 @@ static sugeno_tip_real sugeno_tip_fz_max(sugeno_tip_real a, sugeno_tip_real b)
 {
     return (isnan(a) || isnan(b)) ? ((sugeno_tip_real)NAN) : (a > b ? a : b);
 }
+/* an activation degree as NumPy sanitises it: NaN -> 0, +inf -> 1, -inf -> 0 */
+static sugeno_tip_real sugeno_tip_fz_fire(sugeno_tip_real t)
+{
+    return isnan(t) ? 0.0 : (isinf(t) ? (t > 0.0 ? 1.0 : 0.0) : t);
+}
 /* trapezoid(a, b, c, d): 0 outside [a, d], 1 on [b, c], linear between */
 static sugeno_tip_real sugeno_tip_fz_trapezoid(sugeno_tip_real x, sugeno_tip_real a, sugeno_tip_real b, sugeno_tip_real c, sugeno_tip_real d, sugeno_tip_real h)
 {
@@ -92,20 +97,20 @@ SUGENO_TIP_API void sugeno_tip_eval(const sugeno_tip_real *in, sugeno_tip_real *
     /* rule block (unnamed): general */
     /* if service is poor or food is rancid then tip is cheap */
     const sugeno_tip_real t1 = sugeno_tip_fz_max(m0_0, m1_1);
-    const sugeno_tip_real e2 = isnan(t1) ? 0.0 : (isinf(t1) ? (t1 > 0.0 ? 1.0 : 0.0) : t1);
+    const sugeno_tip_real e2 = sugeno_tip_fz_fire(t1);
     const sugeno_tip_real g3 = e2;
     /* if service is good then tip is average */
-    const sugeno_tip_real e4 = isnan(m0_2) ? 0.0 : (isinf(m0_2) ? (m0_2 > 0.0 ? 1.0 : 0.0) : m0_2);
+    const sugeno_tip_real e4 = sugeno_tip_fz_fire(m0_2);
     const sugeno_tip_real g5 = e4;
     /* if service is excellent and food is delicious then tip is generous */
     const sugeno_tip_real t6 = (m0_3 * m1_4);
-    const sugeno_tip_real e7 = isnan(t6) ? 0.0 : (isinf(t6) ? (t6 > 0.0 ? 1.0 : 0.0) : t6);
+    const sugeno_tip_real e7 = sugeno_tip_fz_fire(t6);
     const sugeno_tip_real g8 = e7;
     /* if service is excellent and food is not delicious then tip is average with 0.8 */
     const sugeno_tip_real t9 = (1.0 - m1_4);
     const sugeno_tip_real t10 = (m0_3 * t9);
     const sugeno_tip_real d11 = 0.8 * t10;
-    const sugeno_tip_real e12 = isnan(d11) ? 0.0 : (isinf(d11) ? (d11 > 0.0 ? 1.0 : 0.0) : d11);
+    const sugeno_tip_real e12 = sugeno_tip_fz_fire(d11);
     const sugeno_tip_real g13 = (g5 + e12);
     /* output 0: tip */
     sugeno_tip_real o0;

@@ -12,7 +12,14 @@ import pytest
 import fuzzydsl
 from fuzzydsl.errors import FzError
 from fuzzydsl.interop import with_integration
-from fuzzydsl.semantics.exact import EXACT_AGGREGATIONS, EXACT_IMPLICATIONS
+from fuzzydsl.semantics.exact import (
+    EXACT_AGGREGATIONS,
+    EXACT_IMPLICATIONS,
+    QUADRATURE_TOL,
+    cells,
+    centroid_bound,
+    lower,
+)
 from fuzzydsl.semantics.reference import evaluate
 
 SYSTEM = """system s {
@@ -98,11 +105,64 @@ def test_syntax_prints_back_and_load_option(tmp_path) -> None:
     assert (d.grid, d.resolution) == ("exact", None)
 
 
-def test_no_closed_form_is_a_clear_error() -> None:
-    text = SYSTEM.replace("term r   = rectangle(6.5, 7.25)", "term r   = gaussian(7, 1)")
-    system = fuzzydsl.parse(text, "s.fz")
-    with pytest.raises(FzError, match="gaussian, not piecewise polynomial"):
-        fuzzydsl.compile(system, target="numpy")
+#: SYSTEM with terms that have no closed form (integrated through their interpolant)
+SMOOTH = (SYSTEM.replace("term r   = rectangle(6.5, 7.25)", "term r   = gaussian(7, 0.8)")
+          .replace("term z   = z_shape(-3, 1)", "term z   = sigmoid(0, -3)")
+          .replace("term pi  = pi_shape(0, 2, 3, 9)", "term pi  = bell(3, 1.5, 2)")
+          .replace("term mid = trapezoid(2, 4, 5, 8) height 0.8",
+                   "term mid = cosine(5, 4) height 0.8"))
+
+
+@pytest.mark.parametrize("implication", EXACT_IMPLICATIONS)
+@pytest.mark.parametrize("aggregation", EXACT_AGGREGATIONS)
+def test_no_closed_form_within_its_stated_bound(implication: str, aggregation: str) -> None:
+    """Gaussian, sigmoid, bell and cosine terms: the centroid of the interpolated set within
+    1e-6 of the range of resolution 200,000, and within the bound centroid_bound states
+    (plus the sampled one's own error, a grid step squared)."""
+    base = fuzzydsl.parse(SMOOTH, "s.fz")
+    X = _rows()
+    system = _variant(base, implication, aggregation)
+    exact = evaluate(system, X)
+    fine = np.asarray(fuzzydsl.compile(
+        _variant(base, implication, aggregation, resolution=200_000), target="numpy").evaluate(X))
+    assert np.array_equal(np.isnan(exact), np.isnan(fine))
+    err = np.abs(exact - fine)
+    assert np.nanmax(err) / 13.0 <= 1e-6
+    imps = [implication] * 7
+    form = lower(system.outputs[0], imps)
+    assert form.tolerance == QUADRATURE_TOL
+    area = cells(form, RULE_TERMS, imps, aggregation, _degrees(X)).area.sum(axis=1)
+    k = 1 if aggregation == "maximum" else 7
+    bound = centroid_bound(form, area, k) + (13.0 / 200_000) ** 2
+    ok = ~np.isnan(exact)
+    assert np.all(err[ok] <= bound[ok])
+
+
+#: output term index of each of SYSTEM's rules (lo, mid, hi, z, pi, r = 0..5)
+RULE_TERMS = [0, 2, 1, 3, 4, 5, 0]
+
+
+def _degrees(X: np.ndarray) -> np.ndarray:
+    """SYSTEM's seven rule degrees, written out by hand (``very``: squared, ``somewhat``:
+    square root; and minimum, or maximum), untriggered (NaN) as 0."""
+    from fuzzydsl.semantics.terms import term_membership
+
+    s = fuzzydsl.parse(SYSTEM, "s.fz")
+    with np.errstate(all="ignore"):
+        mu = {(v.name, t.name): np.asarray(term_membership(t, X[:, i]), dtype=float)
+              for i, v in enumerate(s.inputs) for t in v.terms}
+        a_lo, a_hi = mu[("a", "lo")], mu[("a", "hi")]
+        b_lo, b_hi = mu[("b", "lo")], mu[("b", "hi")]
+        cols = [a_lo, a_hi, np.minimum(a_hi ** 2, b_lo), b_hi, np.maximum(b_lo, a_lo),
+                np.minimum(a_hi, b_hi), np.sqrt(b_hi)]
+    return np.nan_to_num(np.clip(np.stack(cols, axis=1), 0.0, 1.0))
+
+
+def test_refusals_are_clear_errors() -> None:
+    # a jump the interpolant cannot follow (a sigmoid steeper than the spacing of doubles)
+    text = SYSTEM.replace("term r   = rectangle(6.5, 7.25)", "term r   = sigmoid(7, 1e20)")
+    with pytest.raises(FzError, match="no piecewise-quadratic interpolant"):
+        fuzzydsl.compile(fuzzydsl.parse(text, "s.fz"), target="numpy")
     with pytest.raises(FzError, match="aggregation 'algebraic_sum'"):
         fuzzydsl.compile(_variant(fuzzydsl.parse(SYSTEM, "s.fz"), "minimum", "algebraic_sum"),
                          target="numpy")

@@ -19,12 +19,14 @@ from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import CONSTANTS, FUNCTIONS, power_hedge
 
 HELPERS: tuple[str, ...] = (
-    "min", "max", "clip", "triangle", "trapezoid", "rectangle", "semi_ellipse", "bell",
+    "min", "max", "clip", "fire", "triangle", "trapezoid", "rectangle", "semi_ellipse", "bell",
     "cosine", "gaussian", "gaussian_product", "s_shape", "z_shape", "pi_shape", "s_curve",
     "z_curve", "logistic", "sigmoid", "sigmoid_difference", "sigmoid_product", "spike", "arc",
     "binary", "concave", "ramp", "lerp", "interp", "mod", "round", "eq",
     # exact integration (fuzzydsl.backends.c.exact)
-    "qroots", "sort_reals", "exact_off", "exact_y", "exact_branch", "exact_centroid",
+    "qroots", "sort_reals", "exact_off", "exact_y", "exact_branch", "exact_cuts", "exact_cell",
+    "exact_join",
+    "exact_quad", "exact_centroid", "exact_bisector", "exact_maxima",
 )
 
 

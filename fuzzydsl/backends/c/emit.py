@@ -22,13 +22,14 @@ from typing import Any
 import numpy as np
 
 from fuzzydsl.backends.c.cexpr import Exprs
+from fuzzydsl.backends.c.exact import EXACT_INDEX, exact_index_type
 from fuzzydsl.backends.c.literals import Real
 from fuzzydsl.backends.c.naming import Names, c_prefix, check_identifier, unique_macro_parts
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics import activation as act
-from fuzzydsl.semantics.exact import GL2
+from fuzzydsl.semantics.exact import GL2, MAX_TOL
 from fuzzydsl.semantics.hedges import apply_hedges
 from fuzzydsl.semantics.kinds import is_integral
 
@@ -266,12 +267,8 @@ class _Emitter:
                 continue
             for hedge in reversed(c.hedges):
                 running = self.const("c", self.x.hedge(hedge, running))
-            z, one = self.L(0.0), self.L(1.0)
-            deg = self.const(
-                "e",
-                f"isnan({running}) ? {z} : (isinf({running}) ? ({running} > {z} ? {one} : {z})"
-                f" : {running})",
-            )
+            # one helper call per activation, not the comparisons inline (flash)
+            deg = self.const("e", f"{self.x.h('fire')}({running})")
             term = _term(o.var, c.term, c)
             agg = o.var.aggregation or "unbounded_sum"
             if targets is None:
@@ -486,7 +483,7 @@ _LIBM_HELPERS: dict[str, tuple[str, ...]] = {
     "sqrt": ("semi_ellipse", "arc", "qroots"),
     "cos": ("cosine",),
     "pow": ("bell",),
-    "fabs": ("bell", "sigmoid_difference", "spike", "arc"),
+    "fabs": ("bell", "sigmoid_difference", "spike", "arc", "exact_maxima"),
     "fmod": ("mod",),
     "nearbyint": ("round",),
 }
@@ -587,11 +584,17 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
     deps = {"pi_shape": ("s_curve", "z_curve"), "s_shape": ("s_curve",),
             "z_shape": ("z_curve",), "sigmoid_difference": ("logistic",),
             "sigmoid_product": ("logistic",), "interp": ("lerp",),
-            "exact_centroid": ("qroots", "sort_reals", "exact_y", "exact_branch",
-                               "exact_off")}
+            "exact_centroid": ("exact_cuts",), "exact_bisector": ("exact_cuts", "exact_quad"),
+            "exact_maxima": ("exact_cuts", "exact_quad"),
+            "exact_cuts": ("qroots", "sort_reals", "exact_y", "exact_branch", "exact_off",
+                           "exact_cell", "exact_join")}
     used = {h for h in em.x.used if names.helper(h) in text}
-    for h in list(used):
-        used.update(deps.get(h, ()))
+    todo = list(used)
+    while todo:  # helpers the used ones call, transitively
+        for dep in deps.get(todo.pop(), ()):
+            if dep not in used:
+                used.add(dep)
+                todo.append(dep)
     libm = sorted({r.fn(f) for f in ("exp", "sqrt", "cos", "pow", "fabs", "fmod", "nearbyint",
                                      "frexp", "ldexp")
                    if re.search(r"\b" + r.fn(f) + r"\(", text)
@@ -600,6 +603,7 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
     out_parts = unique_macro_parts(system.output_names)
     helper_names = {h: names.helper(h) for h in em.x.used}
     nan = r.lit(math.nan)
+    xindex = exact_index_type(em.index_tables)
     return {
         "version": FORMAT_VERSION,
         "system_name": system.name,
@@ -621,8 +625,12 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "used": sorted(used),
         "libm": libm,
         "gl2": GL2,
+        "max_tol": MAX_TOL,
+        "neg_inf": r.lit(-math.inf),
         "tables": [{"name": n, "literals": v} for n, v in em.x.tables if n in text],
-        "index_tables": em.index_tables,
+        "index_tables": [dict(t, ctype=xindex if t["ctype"] == EXACT_INDEX else t["ctype"])
+                         for t in em.index_tables],
+        "exact_index": xindex,
         "H": helper_names,
         "nan": nan,
         "lit": r.lit,

@@ -1,11 +1,14 @@
-"""Exact (closed-form) centroid of an integral output, emitted from the shared lowered form.
+"""Exact integral defuzzification of an output, emitted from the shared lowered form.
 
 :func:`fuzzydsl.semantics.exact.lower` cuts the output range into pieces on which every term
-is a quadratic in ``t = x - lo``; this module writes, per piece, the run-time cut points
-(roots of quadratics, the ``qroots`` helper), sorts them, and integrates ``y`` and ``x y`` on
-each sub-interval with the two-point Gauss-Legendre rule, as the NumPy backend does.
+is a quadratic in ``t = x - lo``; this module writes that form as two ``static const`` tables
+and a call of one helper (``templates/helpers.h.j2``): per piece the run-time cut points
+(roots of quadratics), sorted, then per sub-interval the centroid's Gauss-Legendre sums, the
+bisector's cumulative area or the maxima of ``y``'s quadratic, as the NumPy backend does.
+The code is the same loop for every output (flash: one copy, tables per output).
 
-For ``maximum`` aggregation the activations of one term (and implication) are joined first:
+For ``maximum`` aggregation the activations of one term (and implication) are joined first
+(by the helper, from a table, not by a comparison per rule in the code):
 ``max_k I(d_k, mu) = I(max_k d_k, mu)`` for the supported implications (all are
 non-decreasing in ``d``), which leaves fewer cut points and the same set.
 """
@@ -41,40 +44,42 @@ def _implied(em: _Emitter, imp: str, d: str, mu: str) -> str:
     return f"(({v}) > {em.L(0.0)} ? ({v}) : {em.L(0.0)})"
 
 
+#: the C helper of each exact defuzzifier, and its extra argument (the maxima share one)
+_HELPER = {"centroid": ("exact_centroid", None), "bisector": ("exact_bisector", None),
+           "smallest_of_maximum": ("exact_maxima", 0), "largest_of_maximum": ("exact_maxima", 1),
+           "mean_of_maximum": ("exact_maxima", 2)}
+#: placeholder ctype of the exact index tables (resolved by :func:`exact_index_type`)
+EXACT_INDEX = "@exact_index"
+_IMP_CODE = {"minimum": 0, "algebraic_product": 1, "bounded_difference": 2}
+
+
 def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
-    """The exact centroid of output ``o`` into local ``v``."""
+    """The exact defuzzified value of output ``o`` into local ``v``: the lowered form as two
+    ``static const`` tables (shared between outputs with the same form) and one helper call."""
     var = o.var
     dfz = var.defuzzifier
     assert dfz is not None
-    if dfz.kind != "centroid":
-        raise FzError(f"output '{var.name}': the C backend integrates only the centroid exactly "
-                      f"(not the {dfz.kind})", dfz.span or var.span,
-                      hint="use a resolution for this output, or the NumPy backend")
+    if dfz.kind not in _HELPER:
+        raise FzError(f"output '{var.name}': no exact {dfz.kind} defuzzifier",
+                      dfz.span or var.span, hint="use a resolution for this output")
     agg = str(var.aggregation)
     imps = [str(s.implication) for s in o.slots]
     form = exact.lower(var, imps)
     R, L = em.R, em.L
     zero = L(0.0)
     index = {t.name: j for j, t in enumerate(var.terms)}
-    # activations: (term index, implication, degree local)
-    acts: list[tuple[int, str, str]] = []
-    if agg == "maximum":
-        joined: dict[tuple[int, str], str] = {}
-        for s in o.slots:
-            key = (index[s.term.name], str(s.implication))
-            if key not in joined:
-                joined[key] = em.tmp("w")
-                em.emit(f"{R} {joined[key]} = {zero};")
-            w = joined[key]
-            upd = f"if ({s.degree} > {w}) {{ {w} = {s.degree}; }}"
-            em.emit(upd if s.flag is None else f"if ({s.flag}) {{ {upd} }}")
-        acts = [(t, imp, w) for (t, imp), w in joined.items()]
-    else:
-        for s in o.slots:
-            d = s.degree
-            if s.flag is not None:
-                d = em.const("w", f"{s.flag} ? {s.degree} : {zero}")
-            acts.append((index[s.term.name], str(s.implication), d))
+    # activations (term index, implication); under maximum the slots of one term and
+    # implication join into one (the helper takes their largest degree), under a sum each
+    # slot is its own
+    acts: list[tuple[int, str]] = []
+    slot_act: list[int] = []
+    for s in o.slots:
+        key = (index[s.term.name], str(s.implication))
+        if agg != "maximum" or key not in acts:
+            acts.append(key)
+        slot_act.append(len(acts) - 1 if agg != "maximum" else acts.index(key))
+    degrees = [s.degree if s.flag is None else f"({s.flag} ? {s.degree} : {zero})"
+               for s in o.slots]
     terms = [a[0] for a in acts]
     aimps = [a[1] for a in acts]
     pieces = [pc for pc in form.pieces
@@ -84,24 +89,68 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
         return
     na = len(acts)
     # the cut points one piece can have: two per quadratic (clips; pairs of branches)
-    per = [2 if imp in ("minimum", "bounded_difference") else 0 for imp in aimps]
-    n_cut = sum(per)
+    n_cut = sum(2 for imp in aimps if imp in ("minimum", "bounded_difference"))
     if agg == "maximum":
         nb = [2 if imp == "minimum" else 1 for imp in aimps]
         n_cut += sum(2 * nb[a] * nb[b] for a in range(na) for b in range(a + 1, na))
-    code = {"minimum": 0.0, "algebraic_product": 1.0, "bounded_difference": 2.0}
-    lo_t = _table(em, "lo", [L(pc.lo) for pc in pieces])
-    h_t = _table(em, "h", [L(pc.hi - pc.lo) for pc in pieces])
-    c_t = _table(em, "c", [L(c) for pc in pieces for t in terms for c in pc.coef[t]])
-    i_t = _table(em, "imp", [L(code[i]) for i in aimps])
-    for helper in ("qroots", "sort_reals", "exact_y", "exact_branch", "exact_off"):
+    # the table holds piece edges only: a gap left by dropped pieces becomes one zero piece
+    pieces = _with_gaps(pieces)
+    shape = ([len(pieces), na, 0 if agg == "maximum" else 1, len(o.slots)]
+             + [_IMP_CODE[i] for i in aimps] + slot_act)
+    if max(shape) > 0x7FFF:
+        raise FzError(f"output '{var.name}': {len(pieces)} pieces and {len(o.slots)} rule "
+                      "slots are more than the C backend's exact tables hold (32767)",
+                      dfz.span or var.span, hint="use a resolution for this output")
+    shape_t = _int_table(em, shape)
+    tab = [L(pc.lo) for pc in pieces] + [L(pieces[-1].hi)]
+    tab += [L(c) for pc in pieces for t in terms for c in pc.coef[t]]
+    tab_t = _table(em, "x", tab)
+    for helper in ("qroots", "sort_reals", "exact_y", "exact_branch", "exact_off",
+                   "exact_cuts", "exact_cell", "exact_join"):
         em.x.h(helper)
-    fn = em.x.h("exact_centroid")
-    dv, cut = em.tmp("dv"), em.tmp("cut")
-    em.emit(f"{R} {cut}[{max(n_cut, 1)}];")
-    em.emit(f"const {R} {dv}[{na}] = {{{', '.join(a[2] for a in acts)}}};")
-    em.emit(f"{v} = {fn}({len(pieces)}, {lo_t}, {h_t}, {c_t}, {na}, {i_t}, "
-            f"{0 if agg == 'maximum' else 1}, {dv}, {cut});")
+    name, which = _HELPER[dfz.kind]
+    if name != "exact_centroid":
+        em.x.h("exact_quad")
+    fn = em.x.h(name)
+    ev, scratch = em.tmp("ev"), em.tmp("scratch")
+    em.emit(f"{R} {scratch}[{na + max(n_cut, 1)}];")
+    em.emit(f"const {R} {ev}[{len(degrees)}] = {{{', '.join(degrees)}}};")
+    extra = "" if which is None else f", {which}"
+    em.emit(f"{v} = {fn}({shape_t}, {tab_t}, {ev}, {scratch}{extra});")
+
+
+def _with_gaps(pieces: list[exact.Piece]) -> list[exact.Piece]:
+    """The active pieces with an all-zero piece filling each gap between them (the C table
+    holds edges only; an all-zero piece is skipped at run time where it changes nothing)."""
+    out: list[exact.Piece] = []
+    for pc in pieces:
+        if out and out[-1].hi != pc.lo:
+            n = len(pc.coef)
+            out.append(exact.Piece(out[-1].hi, pc.lo, ((0.0, 0.0, 0.0),) * n, (True,) * n))
+        out.append(pc)
+    return out
+
+
+def _int_table(em: _Emitter, values: list[int]) -> str:
+    """A ``static const`` index table of these values (an existing equal one when there is);
+    its type, ``exact_index``, is set by the render to the smallest that holds every such
+    table of the header (flash)."""
+    rows = [", ".join(str(x) for x in values[i:i + 16]) for i in range(0, len(values), 16)]
+    for t in em.index_tables:
+        if t["ctype"] == EXACT_INDEX and t["rows"] == rows:
+            return str(t["name"])
+    name = em.names.helper(f"xs{len(em.index_tables)}")
+    em.index_tables.append({"name": name, "ctype": EXACT_INDEX, "n": len(values),
+                            "rows": rows, "largest": max(values)})
+    return name
+
+
+def exact_index_type(index_tables: list[dict]) -> str:
+    """The C type of the exact-integration index tables: the smallest one that holds their
+    largest entry (signed, as the ``int`` they are compared with: MISRA 10.4)."""
+    largest = max((int(t["largest"]) for t in index_tables if t["ctype"] == EXACT_INDEX),
+                  default=0)
+    return "signed char" if largest <= 0x7F else "short"
 
 
 def _table(em: _Emitter, stem: str, literals: list[str]) -> str:
@@ -113,45 +162,3 @@ def _table(em: _Emitter, stem: str, literals: list[str]) -> str:
     name = em.names.helper(f"g{len(em.x.tables)}_{stem}")
     em.x.tables.append((name, literals))
     return name
-
-
-def _c_branches(em: _Emitter, imp: str, d: str) -> list[tuple[str | None, str | None]]:
-    """``alpha + beta mu`` branches of ``I(d, mu)`` as C expressions (None: 0; beta ``"1"``
-    is the literal one)."""
-    if imp == "minimum":
-        return [(d, None), (None, "1")]
-    if imp == "algebraic_product":
-        return [(None, d)]
-    return [(f"({d} - {em.L(1.0)})", "1")]
-
-
-def _combine(em: _Emitter, al_a: str | None, be_a: str | None, ca: tuple[float, float, float],
-             al_b: str | None, be_b: str | None, cb: tuple[float, float, float]
-             ) -> tuple[str, str, str] | None:
-    """C coefficients of ``(al_a + be_a mu_a) - (al_b + be_b mu_b)``, None when it is a
-    constant (no root to find)."""
-    L = em.L
-
-    def scaled(be: str | None, c: float) -> str | None:
-        if be is None or c == 0.0:
-            return None
-        return L(c) if be == "1" else f"{be} * {L(c)}"
-
-    def diff(x: str | None, y: str | None) -> str | None:
-        if x is None and y is None:
-            return None
-        if y is None:
-            return f"({x})"
-        if x is None:
-            return f"(-({y}))"
-        return f"(({x}) - ({y}))"
-
-    e1 = diff(scaled(be_a, ca[1]), scaled(be_b, cb[1]))
-    e2 = diff(scaled(be_a, ca[2]), scaled(be_b, cb[2]))
-    if e1 is None and e2 is None:
-        return None
-    parts = [x for x in (al_a and f"({al_a})", al_b and f"(-({al_b}))",
-                         scaled(be_a, ca[0]),
-                         (lambda q: q and f"(-({q}))")(scaled(be_b, cb[0]))) if x]
-    e0 = " + ".join(parts) if parts else L(0.0)
-    return e0, e1 or L(0.0), e2 or L(0.0)

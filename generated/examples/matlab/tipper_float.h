@@ -59,6 +59,11 @@ static tipper_real tipper_fz_max(tipper_real a, tipper_real b)
 {
     return (isnan(a) || isnan(b)) ? ((tipper_real)NAN) : (a > b ? a : b);
 }
+/* an activation degree as NumPy sanitises it: NaN -> 0, +inf -> 1, -inf -> 0 */
+static tipper_real tipper_fz_fire(tipper_real t)
+{
+    return isnan(t) ? 0.0f : (isinf(t) ? (t > 0.0f ? 1.0f : 0.0f) : t);
+}
 /* trapezoid(a, b, c, d): 0 outside [a, d], 1 on [b, c], linear between */
 static tipper_real tipper_fz_trapezoid(tipper_real x, tipper_real a, tipper_real b, tipper_real c, tipper_real d, tipper_real h)
 {
@@ -100,12 +105,12 @@ TIPPER_API void tipper_eval(const tipper_real *in, tipper_real *out)
     /* rule block (unnamed): general */
     /* if service is poor or food is rancid then tip is cheap */
     const tipper_real t1 = tipper_fz_max(m0_0, m1_1);
-    const tipper_real e2 = isnan(t1) ? 0.0f : (isinf(t1) ? (t1 > 0.0f ? 1.0f : 0.0f) : t1);
+    const tipper_real e2 = tipper_fz_fire(t1);
     /* if service is good then tip is average */
-    const tipper_real e3 = isnan(m0_2) ? 0.0f : (isinf(m0_2) ? (m0_2 > 0.0f ? 1.0f : 0.0f) : m0_2);
+    const tipper_real e3 = tipper_fz_fire(m0_2);
     /* if service is excellent or food is delicious then tip is generous */
     const tipper_real t4 = tipper_fz_max(m0_3, m1_4);
-    const tipper_real e5 = isnan(t4) ? 0.0f : (isinf(t4) ? (t4 > 0.0f ? 1.0f : 0.0f) : t4);
+    const tipper_real e5 = tipper_fz_fire(t4);
     /* output 0: tip */
     tipper_real o0;
     {
