@@ -356,44 +356,50 @@ def active(form: ExactForm, piece: Piece, terms: Sequence[int], aggregation: str
             if not (skip and piece.zero[t] and implications[a] != "bounded_difference")]
 
 
-def cut_points(piece: Piece, terms: Sequence[int], implications: Sequence[str],
-               aggregation: str, D: Array, acts: Sequence[int]) -> Array:
-    """``(N, K)`` candidate points ``t`` in ``(0, h)`` where ``y`` may change formula
-    (NaN: none), unsorted."""
-    h = piece.hi - piece.lo
-    cols: list[Array] = []
-    for a in acts:
-        c0, c1, c2 = piece.coef[terms[a]]
-        imp = implications[a]
-        if imp == "minimum":
-            cols += quadratic_roots(c0 - D[:, a], c1, c2, h)
-        elif imp == "bounded_difference":
-            cols += quadratic_roots(c0 - (1.0 - D[:, a]), c1, c2, h)
+def _chunk_cut_points(coef: Array, h: Array, implications: Sequence[str],
+                      aggregation: str, same: Sequence[Sequence[bool]], D: Array) -> Array:
+    """``(N, P, K)`` candidate points ``t`` in ``(0, h)`` of P pieces where ``y`` may change
+    formula (NaN: none), unsorted. ``coef``: ``(P, A, 3)`` the activations' quadratics;
+    ``same[a][b]``: activations of the same term and implication (they never cross)."""
+    n, na = D.shape
+    shape = (n, len(h))
+    polys: list[tuple[Array, Array, Array]] = []
+    for a in range(na):
+        c0, c1, c2 = (coef[None, :, a, k] for k in range(3))
+        d = D[:, a:a + 1]
+        if implications[a] == "minimum":
+            polys.append((c0 - d, c1, c2))
+        elif implications[a] == "bounded_difference":
+            polys.append((c0 - (1.0 - d), c1, c2))
     if aggregation == "maximum":
-        for i, a in enumerate(acts):
-            for b in acts[i + 1:]:
-                if terms[a] == terms[b] and implications[a] == implications[b]:
+        for a in range(na):
+            for b in range(a + 1, na):
+                if same[a][b]:
                     continue
-                ca, cb = piece.coef[terms[a]], piece.coef[terms[b]]
-                for al_a, be_a in _branches(implications[a], D[:, a]):
-                    for al_b, be_b in _branches(implications[b], D[:, b]):
-                        e0 = al_a - al_b + be_a * ca[0] - be_b * cb[0]
-                        e1 = be_a * ca[1] - be_b * cb[1]
-                        e2 = be_a * ca[2] - be_b * cb[2]
-                        cols += quadratic_roots(e0, e1, e2, h)
-    n = D.shape[0]
-    return np.stack(cols, axis=1) if cols else np.empty((n, 0))
+                ca, cb = coef[None, :, a, :], coef[None, :, b, :]
+                for al_a, be_a in _branches(implications[a], D[:, a:a + 1]):
+                    for al_b, be_b in _branches(implications[b], D[:, b:b + 1]):
+                        polys.append((al_a - al_b + be_a * ca[..., 0] - be_b * cb[..., 0],
+                                      be_a * ca[..., 1] - be_b * cb[..., 1],
+                                      be_a * ca[..., 2] - be_b * cb[..., 2]))
+    if not polys:
+        return np.empty(shape + (0,))
+    e0, e1, e2 = (np.stack([np.broadcast_to(p[k], shape) for p in polys], axis=2)
+                  for k in range(3))
+    r1, r2 = quadratic_roots(e0, e1, e2, h[None, :, None])
+    return np.concatenate([r1, r2], axis=2)
 
 
-def y_at(piece: Piece, terms: Sequence[int], implications: Sequence[str], aggregation: str,
-         D: Array, acts: Sequence[int], t: Array) -> Array:
-    """The aggregated set at local points ``t`` (``(N, ...)``)."""
+def _chunk_y(coef: Array, implications: Sequence[str], aggregation: str, D: Array,
+             t: Array) -> Array:
+    """The aggregated set at local points ``t`` (``(N, P, ...)``) of P pieces."""
     y = np.zeros(t.shape)
-    ext = (slice(None),) + (None,) * (t.ndim - 1)
-    for a in acts:
-        c0, c1, c2 = piece.coef[terms[a]]
+    ext = (None, slice(None)) + (None,) * (t.ndim - 2)
+    dext = (slice(None),) + (None,) * (t.ndim - 1)
+    for a in range(D.shape[1]):
+        c0, c1, c2 = (coef[:, a, k][ext] for k in range(3))
         mu = c0 + t * (c1 + t * c2)
-        v = _implied(implications[a], D[:, a][ext], mu)
+        v = _implied(implications[a], D[:, a][dext], mu)
         y = np.maximum(y, v) if aggregation == "maximum" else y + v
     return y
 
@@ -411,44 +417,69 @@ class Cells:
     q: tuple[Array, Array, Array]
 
 
+#: about how many floats one chunk of pieces may hold while it is cut and integrated
+CHUNK_FLOATS = 1 << 21
+
+
 def cells(form: ExactForm, terms: Sequence[int], implications: Sequence[str],
           aggregation: str, D: Array) -> Cells:
     """Cut every piece at its run-time points and integrate each sub-interval exactly.
 
     ``terms[a]``: the output term index of activation ``a`` (column ``a`` of ``D``, its
-    triggered degree: 0 when not triggered)."""
+    triggered degree: 0 when not triggered). Pieces are handled a chunk at a time, all rows
+    and all pieces of the chunk at once; the sub-intervals of zero width are left out."""
     D = np.atleast_2d(np.asarray(D, dtype=float))
-    n = D.shape[0]
+    n, na = D.shape
+    live = [pc for pc in form.pieces if active(form, pc, terms, aggregation, implications)]
+    if not live or na == 0:
+        z = np.zeros((n, 0))
+        return Cells(z, z, z, z, (z, z, z))
+    coef_all = np.array([[pc.coef[t] for t in terms] for pc in live], dtype=float)
+    lo_all = np.array([pc.lo for pc in live])
+    h_all = np.array([pc.hi - pc.lo for pc in live])
+    same = [[terms[a] == terms[b] and implications[a] == implications[b] for b in range(na)]
+            for a in range(na)]
+    n_cut = sum(2 for i in implications if i in ("minimum", "bounded_difference"))
+    if aggregation == "maximum":
+        n_cut += 8 * na * na
+    step = max(1, CHUNK_FLOATS // max(1, n * (n_cut + 2) * 4))
     parts: dict[str, list[Array]] = {k: [] for k in ("x0", "x1", "area", "moment",
                                                      "q0", "q1", "q2")}
-    for piece in form.pieces:
-        acts = active(form, piece, terms, aggregation, implications)
-        h = piece.hi - piece.lo
-        if not acts:
-            continue
-        cuts = cut_points(piece, terms, implications, aggregation, D, acts)
-        cuts = np.sort(np.where(np.isnan(cuts), h, cuts), axis=1)
-        edges = np.concatenate([np.zeros((n, 1)), cuts, np.full((n, 1), h)], axis=1)
-        u0, u1 = edges[:, :-1], edges[:, 1:]
+    for start in range(0, len(live), step):
+        sl = slice(start, start + step)
+        coef, lo, h = coef_all[sl], lo_all[sl], h_all[sl]
+        cuts = _chunk_cut_points(coef, h, implications, aggregation, same, D)
+        hh = np.broadcast_to(h[None, :, None], cuts.shape)
+        cuts = np.sort(np.where(np.isnan(cuts), hh, cuts), axis=2)
+        p = len(h)
+        edges = np.concatenate([np.zeros((n, p, 1)), cuts,
+                                np.broadcast_to(h[None, :, None], (n, p, 1))], axis=2)
+        u0, u1 = edges[..., :-1], edges[..., 1:]
+        w = u1 - u0
+        # keep the sub-intervals of positive width (their order kept), padded per chunk
+        order = np.argsort(w <= 0.0, axis=2, kind="stable")
+        m = max(1, int((w > 0.0).sum(axis=2).max()))
+        order = order[..., :m]
+        u0 = np.take_along_axis(u0, order, axis=2)
+        u1 = np.take_along_axis(u1, order, axis=2)
         w = u1 - u0
         nodes = np.stack([u0 + g * w for g in GL2], axis=-1)
-        yv = y_at(piece, terms, implications, aggregation, D, acts, nodes)
+        yv = _chunk_y(coef, implications, aggregation, D, nodes)
         area = 0.5 * w * yv.sum(axis=-1)
-        moment = 0.5 * w * ((piece.lo + nodes) * yv).sum(axis=-1)
+        moment = 0.5 * w * ((lo[None, :, None, None] + nodes) * yv).sum(axis=-1)
         # the quadratic of y on each cell from three interior points (max/bisector)
         s3 = np.stack([0.25 * w, 0.5 * w, 0.75 * w], axis=-1)
-        y3 = y_at(piece, terms, implications, aggregation, D, acts, u0[..., None] + s3)
+        y3 = _chunk_y(coef, implications, aggregation, D, u0[..., None] + s3)
         with np.errstate(all="ignore"):
             qw = np.where(w > 0, w, 1.0)
             q2 = 8.0 * (y3[..., 0] - 2.0 * y3[..., 1] + y3[..., 2]) / (qw * qw)
             q1 = 2.0 * (y3[..., 2] - y3[..., 0]) / qw - q2 * qw
             q0 = y3[..., 1] - q1 * 0.5 * qw - q2 * 0.25 * qw * qw
-        for k, v in (("x0", piece.lo + u0), ("x1", piece.lo + u1), ("area", area),
-                     ("moment", moment), ("q0", q0), ("q1", q1), ("q2", q2)):
-            parts[k].append(v)
-    if not parts["x0"]:
-        z = np.zeros((n, 0))
-        return Cells(z, z, z, z, (z, z, z))
+        x0 = lo[None, :, None] + u0
+        x1 = lo[None, :, None] + u1
+        for k, v in (("x0", x0), ("x1", x1), ("area", area), ("moment", moment),
+                     ("q0", q0), ("q1", q1), ("q2", q2)):
+            parts[k].append(v.reshape(n, -1))
     cat = {k: np.concatenate(v, axis=1) for k, v in parts.items()}
     return Cells(cat["x0"], cat["x1"], cat["area"], cat["moment"],
                  (cat["q0"], cat["q1"], cat["q2"]))
@@ -557,4 +588,14 @@ def defuzzify(form: ExactForm, kind: str, terms: Sequence[int], implications: Se
     """The exact value of defuzzifier ``kind`` per row of ``D`` (``(N, A)`` triggered
     degrees, 0 where not triggered)."""
     D = np.atleast_2d(np.asarray(D, dtype=float))
+    if aggregation == "maximum":
+        # max_k I(d_k, mu) = I(max_k d_k, mu) for these implications (all non-decreasing in
+        # d): one activation per (term, implication), fewer cut points, the same set
+        keys = list(dict.fromkeys(zip(terms, implications, strict=True)))
+        if len(keys) < len(terms):
+            J = np.zeros((D.shape[0], len(keys)))
+            for col, key in enumerate(zip(terms, implications, strict=True)):
+                j = keys.index(key)
+                J[:, j] = np.maximum(J[:, j], D[:, col])
+            terms, implications, D = [k[0] for k in keys], [k[1] for k in keys], J
     return EXACT[kind](cells(form, terms, implications, aggregation, D))

@@ -126,7 +126,7 @@ def test_no_closed_form_within_its_stated_bound(implication: str, aggregation: s
     fine = np.asarray(fuzzydsl.compile(
         _variant(base, implication, aggregation, resolution=200_000), target="numpy").evaluate(X))
     assert np.array_equal(np.isnan(exact), np.isnan(fine))
-    err = np.abs(exact - fine)
+    err = np.abs(exact - fine)[:, 0]
     assert np.nanmax(err) / 13.0 <= 1e-6
     imps = [implication] * 7
     form = lower(system.outputs[0], imps)
@@ -134,7 +134,7 @@ def test_no_closed_form_within_its_stated_bound(implication: str, aggregation: s
     area = cells(form, RULE_TERMS, imps, aggregation, _degrees(X)).area.sum(axis=1)
     k = 1 if aggregation == "maximum" else 7
     bound = centroid_bound(form, area, k) + (13.0 / 200_000) ** 2
-    ok = ~np.isnan(exact)
+    ok = ~np.isnan(err)
     assert np.all(err[ok] <= bound[ok])
 
 
