@@ -2,8 +2,9 @@
 
 Derived, not copied: ``rules/cr3/flc.fz`` with ``resolution="exact"`` on every output
 (``fuzzydsl.interop.with_integration``). Prints, for both variants: the largest difference of
-the ten outputs on random inputs (fraction of the range), the closed-loop RMSE of the circle
-and dual-loop paths on the simulated robot (same seed), and their ratio.
+the ten outputs on random inputs (fraction of the range), the NumPy backend's CPU time per row
+for 1, 100 and 10,000 rows per call, the closed-loop RMSE of the circle and dual-loop paths on
+the simulated robot (same seed), and their ratio.
 
 Run: ``python benchmarks/bench_exact.py [--paths circle,dual-loop]``.
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 
 import numpy as np
 
@@ -45,6 +47,20 @@ def main(argv: list[str] | None = None) -> int:
     width = np.array([o.maximum - o.minimum for o in base.outputs])
     diff = np.max(np.abs(outs["exact"] - outs["sampled (201)"]) / width)
     print(f"outputs: exact vs sampled differ by at most {diff:.3g} of the range")
+    # NumPy backend: one row per call and batches (CPU time per row; a shared machine
+    # inflates wall time)
+    for name, system in systems.items():
+        ev = fuzzydsl.compile(system, target="numpy")
+        cells = []
+        for n in (1, 100, 10_000):
+            rows = X[:n] if n <= len(X) else np.resize(X, (n, X.shape[1]))
+            ev.evaluate(rows)
+            reps = max(3, 300 // n)
+            t0 = time.process_time()
+            for _ in range(reps):
+                ev.evaluate(rows)
+            cells.append(f"N={n}: {(time.process_time() - t0) / reps / n * 1e6:.1f}")
+        print(f"NumPy {name:14s} us/row (CPU) " + ", ".join(cells))
     robot = load_robot(str(REPO_ROBOT))
     for spec in args.paths.split(","):
         path = get_path(spec)

@@ -135,6 +135,68 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
                             + fuzzydsl.to_text(s))
 
 
+#: C exact defuzzification against NumPy's exact one (double), fraction of the range
+EXACT_TOL = 1e-9
+
+
+def exact_variant(system: ir.System) -> ir.System | None:
+    """The system with every integral output that can be integrated exactly set to
+    ``exact`` (the others keep their resolution); None when no output can."""
+    import dataclasses
+
+    from fuzzydsl.errors import FzError
+    from fuzzydsl.passes.tables import block_rules
+    from fuzzydsl.semantics import exact
+    from fuzzydsl.semantics.kinds import is_integral
+
+    implications: dict[str, list[str]] = {}
+    for b in system.blocks:
+        for r in block_rules(b):
+            for c in r.consequents:
+                implications.setdefault(c.variable, []).append(str(b.implication))
+    outputs, changed = [], False
+    for o in system.outputs:
+        d = o.defuzzifier
+        if d is not None and is_integral(o) and o.enabled:
+            cand = dataclasses.replace(o, defuzzifier=dataclasses.replace(
+                d, grid="exact", resolution=None))
+            try:
+                exact.lower(cand, implications.get(o.name, []))
+            except (FzError, KeyError, TypeError, ValueError):
+                pass
+            else:
+                o, changed = cand, True
+        outputs.append(o)
+    return dataclasses.replace(system, outputs=tuple(outputs)) if changed else None
+
+
+def _check_exact(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -> int:
+    """Exact variants of the batch: strict builds (double and float, every compiler) and
+    C equal to NumPy's exact defuzzification within EXACT_TOL of the range (double) on the
+    special rows. Returns how many systems had an exact variant."""
+    variants = [v for v in (exact_variant(s) for s in batch) if v is not None]
+    if not variants:
+        return 0
+    for real in ("double", "float"):
+        headers = [(f"fx{k}_", render_header(s, real=real, prefix=f"fx{k}"))
+                   for k, s in enumerate(variants)]
+        for cc in compilers:
+            proc = compile_headers(headers, _flags(real), tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real} exact:\n{proc.stderr[:3000]}"
+    evs = compile_many(variants, real="double", flags=(*DEFAULT_FLAGS, *_flags("double")[1:-1]))
+    for s, ev in zip(variants, evs, strict=True):
+        X = special_inputs(s)
+        want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+        got = ev.evaluate(X)
+        err = scaled_error(s, want, got, relative_to_value=False)
+        if not np.all(err <= EXACT_TOL):
+            i, j = np.unravel_index(int(np.argmax(err)), err.shape)
+            pytest.fail(f"exact: {s.outputs[j].name} at row {X[i].tolist()}: C {got[i, j]!r}"
+                        f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)\n"
+                        + fuzzydsl.to_text(s))
+    return len(variants)
+
+
 def _compilers() -> tuple[str, ...]:
     return tuple(c for c in ("gcc", "clang") if tool(c))
 
@@ -144,6 +206,7 @@ def _compilers() -> tuple[str, ...]:
 @given(batch=st.lists(systems(max_rules=5), min_size=BATCH, max_size=BATCH))
 def test_random_systems_strict_and_equal(batch: list[ir.System], tmp_path_factory) -> None:
     _check_batch(batch, tmp_path_factory.mktemp("fuzz"), _compilers())
+    _check_exact(batch, tmp_path_factory.mktemp("fuzx"), _compilers())
 
 
 @pytest.mark.slow
@@ -152,3 +215,4 @@ def test_random_systems_strict_and_equal(batch: list[ir.System], tmp_path_factor
                 max_size=BATCH))
 def test_many_random_systems_strict_and_equal(batch: list[ir.System], tmp_path_factory) -> None:
     _check_batch(batch, tmp_path_factory.mktemp("fuzz"), _compilers())
+    _check_exact(batch, tmp_path_factory.mktemp("fuzx"), _compilers())
