@@ -406,8 +406,9 @@ def _chunk_y(coef: Array, implications: Sequence[str], aggregation: str, D: Arra
 
 @dataclass
 class Cells:
-    """Every row's sub-intervals ``[x0, x1]`` (``(N, S)``, global x, zero-length padding) and
-    the set there: ``area``, ``moment`` (of ``x``) and the quadratic of ``y`` in
+    """Every row's sub-intervals ``[x0, x1]`` (``(N, S)``, global x; those of positive width
+    in increasing order, zero-width padding where a row has fewer than another) and the set
+    there: ``area``, ``moment`` (of ``x``) and the quadratic of ``y`` in
     ``s = x - x0`` (``q0, q1, q2``)."""
 
     x0: Array
