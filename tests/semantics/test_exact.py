@@ -113,8 +113,14 @@ SMOOTH = (SYSTEM.replace("term r   = rectangle(6.5, 7.25)", "term r   = gaussian
                    "term mid = cosine(5, 4) height 0.8"))
 
 
-@pytest.mark.parametrize("implication", EXACT_IMPLICATIONS)
-@pytest.mark.parametrize("aggregation", EXACT_AGGREGATIONS)
+#: Mamdani and Larsen-with-sum in the default run, the other pairs under ``slow`` (each
+#: samples 200,000 points)
+_SMOOTH_PAIRS = [pytest.param(i, a, marks=() if (i, a) in (
+    ("minimum", "maximum"), ("algebraic_product", "unbounded_sum")) else pytest.mark.slow)
+    for i in EXACT_IMPLICATIONS for a in EXACT_AGGREGATIONS]
+
+
+@pytest.mark.parametrize(("implication", "aggregation"), _SMOOTH_PAIRS)
 def test_no_closed_form_within_its_stated_bound(implication: str, aggregation: str) -> None:
     """Gaussian, sigmoid, bell and cosine terms: the centroid of the interpolated set within
     1e-6 of the range of resolution 200,000, and within the bound centroid_bound states
