@@ -61,7 +61,8 @@ def main(argv: list[str] | None = None) -> int:
                 ev.evaluate(rows)
             cells.append(f"N={n}: {(time.process_time() - t0) / reps / n * 1e6:.1f}")
         print(f"NumPy {name:14s} us/row (CPU) " + ", ".join(cells))
-    robot = load_robot(str(REPO_ROBOT))
+    # the fast PCC plant: the comparison is of two defuzzifications, not of plants
+    robot = load_robot(str(REPO_ROBOT), ["plant.model=pcc"])
     for spec in args.paths.split(","):
         path = get_path(spec)
         rmse = {}

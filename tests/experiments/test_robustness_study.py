@@ -3,6 +3,7 @@ in process, chunked and on a Dask LocalCluster, the statistics, the command."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import subprocess
@@ -23,6 +24,9 @@ from fuzzydsl.sim.streams import KeyedNormals, generator
 
 ROOT = Path(__file__).resolve().parents[2]
 CR3 = ROOT / "robots" / "cr3.yaml"
+# the fast constant-curvature plant (cr3.yaml defaults to the Cosserat plant)
+FAST = ["plant.model=pcc"]
+FAST_ARGS = ["--robot", str(CR3), "--set", FAST[0]]
 
 
 def short_path(duration_s: float = 2.0) -> TipPath:
@@ -35,7 +39,7 @@ def short_path(duration_s: float = 2.0) -> TipPath:
 
 
 def study(controller: str = "flc", seed: int = 7) -> Study:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     rules = (ROOT / "rules" / "cr3" / "flc.fz").read_text(encoding="utf-8")
     return Study(robot, robot.robustness.for_model("pcc"), short_path(1.2), controller, seed,
                  rules if controller == "flc" else None, "numpy", lead_in_s=1.0, settle_s=0.3)
@@ -43,7 +47,7 @@ def study(controller: str = "flc", seed: int = 7) -> Study:
 
 # ----------------------------------------------------------------- the YAML section
 def test_cr3_samples_the_documented_parameters_within_their_ranges() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     params = robot.robustness.for_model("pcc")
     keys = {p.key for p in params}
     assert {"plant.cable_stiffness_n_per_mm", "plant.backlash_mm", "plant.friction_coefficient",
@@ -59,7 +63,7 @@ def test_cr3_samples_the_documented_parameters_within_their_ranges() -> None:
 
 
 def test_normal_parameter_is_truncated_to_its_range() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     p = SampledParameter("k", "plant.cable_stiffness_n_per_mm", (14.0, 15.5), "normal", sd=2.0)
     x = np.array([draw([p], robot, generator(0, i, 0))[0] for i in range(200)])
     assert x.min() >= 14.0 and x.max() <= 15.5
@@ -125,7 +129,7 @@ def test_keyed_normals_do_not_depend_on_the_batch() -> None:
 
 
 def test_plant_with_stream_keys_gives_each_robot_its_own_numbers() -> None:
-    robot = load_robot(CR3)
+    robot = load_robot(CR3, FAST)
     batch = Plant([robot] * 3, seed=2, stream_keys=[0, 1, 2], fast=False)
     alone = Plant([robot], seed=2, stream_keys=[1], fast=False)
     fast = Plant([robot], seed=2, stream_keys=[1])
@@ -201,7 +205,7 @@ def test_in_process_run_imports_no_dask() -> None:
         "from fuzzydsl.experiments.robustness import run_robustness\n"
         "t = np.array([0.0, 0.1]); p = np.array([[10.0, 0, 162], [10.0, 0.1, 162]])\n"
         "path = TipPath('p', t, p, np.zeros(2), np.zeros(2))\n"
-        f"r = load_robot({str(CR3)!r})\n"
+        f"r = load_robot({str(CR3)!r}, {FAST!r})\n"
         "data, _ = run_robustness(r, path, 'pcc', robots=2, lead_in_s=0.1, settle_s=0.0)\n"
         "assert len(data['per_robot_rmse_mm']) == 2\n"
         "print('dask' in sys.modules, 'distributed' in sys.modules)\n")
@@ -248,14 +252,14 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     from fuzzydsl.cli.main import main
 
     out, png = tmp_path / "r.json", tmp_path / "r.png"
-    code = main(["experiment", "robustness", "--robot", str(CR3), "--robots", "3",
+    code = main(["experiment", "robustness", *FAST_ARGS, "--robots", "3",
                  "--path", str(_csv(tmp_path)), "--controller", "pcc", "--lead-in", "0.5",
                  "--settle", "0.2", "--chunk", "2", "--seed", "4", "--json", str(out),
                  "--plot", str(png), "--fail-rmse", "0.8"])
     assert code == 0
     captured = capsys.readouterr()
     assert "RMSE median" in captured.out and "Spearman" in captured.out
-    assert "plant-step" in captured.err  # the progress bar
+    assert "plant-step" not in captured.err  # no progress bar: stderr is not a terminal
     data = json.loads(out.read_text())
     assert data["robots"] == 3 and data["chunk"] == 2 and data["failure_rmse_mm"] == 0.8
     assert set(data["rmse_mm"]) == {"median", "p95", "max", "mean"}
@@ -269,6 +273,28 @@ def test_command_writes_json_and_figure(tmp_path: Path, capsys: pytest.CaptureFi
     assert png.stat().st_size > 10_000
 
 
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_on_a_terminal_stderr(tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    from fuzzydsl.cli.main import main
+
+    args = ["experiment", "robustness", *FAST_ARGS, "--robots", "2", "--path",
+            str(_csv(tmp_path)), "--controller", "pcc", "--lead-in", "0", "--settle", "0.1"]
+    shown = {}
+    for flag in ([], ["--no-progress"]):
+        err = _Terminal()
+        monkeypatch.setattr(sys, "stderr", err)
+        assert main(args + flag) == 0
+        shown[bool(flag)] = err.getvalue()
+    assert "robustness" in shown[False] and "plant-step" in shown[False]
+    assert "100%" in shown[False]  # closed at the end, every step counted
+    assert shown[True] == ""
+
+
 @pytest.mark.parametrize("args, message", [
     (["--robots", "0"], "--robots must be at least 1"),
     (["--dask", "nowhere"], "bad Dask address"),
@@ -279,7 +305,89 @@ def test_command_errors_are_clear(args: list[str], message: str,
                                   capsys: pytest.CaptureFixture) -> None:
     from fuzzydsl.cli.main import main
 
-    code = main(["experiment", "robustness", "--robot", str(CR3), "--path", "circle",
+    code = main(["experiment", "robustness", *FAST_ARGS, "--path", "circle",
                  "--no-progress", *args])
     assert code == 1
     assert message in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------- memory
+def _tiny_path(duration_s: float) -> TipPath:
+    t = np.array([0.0, duration_s])
+    return TipPath("p", t, np.array([[12.0, 0.0, 162.0], [12.5, 0.3, 162.0]]), np.zeros(2),
+                   np.zeros(2))
+
+
+def test_a_long_run_keeps_no_chunk_result_or_trace() -> None:
+    """Results stream in: every chunk's result is released once its per-robot scalars are
+    stored, and none carries a time series (only the worst robot's rerun does)."""
+    import gc
+    import weakref
+
+    from fuzzydsl.experiments.engines import InProcess
+
+    seen: list[weakref.ref] = []
+    traces: list[bool] = []
+
+    class Probe(InProcess):
+        def map(self, study, chunks, progress=None):  # type: ignore[no-untyped-def]
+            for res in super().map(study, chunks, progress):
+                seen.append(weakref.ref(res))
+                traces.append(res.trace is not None)
+                yield res
+
+    data, worst = rb.run_robustness(load_robot(CR3, FAST), _tiny_path(0.1), "pcc", robots=12,
+                                    chunk=2, engine=Probe(), lead_in_s=0.1, settle_s=0.0)
+    gc.collect()
+    assert len(seen) == data["chunks"] == 6 and not any(traces)
+    assert [r() for r in seen] == [None] * 6
+    assert worst is not None and worst.trace is not None
+
+
+def test_a_chunk_keeps_nothing_per_step() -> None:
+    """The memory a chunk leaves behind, its result included, is the same for a path five
+    times as long: nothing is kept per robot per period (a time series of the 16 robots
+    would add 16 x 24 B a period, 31 kB here)."""
+    import tracemalloc
+
+    robot = load_robot(CR3, FAST)
+    params = robot.robustness.for_model("pcc")
+    held = []
+    for duration in (0.2, 1.0):
+        st = Study(robot, params, _tiny_path(duration), "pcc", 3, None, "numpy", 0.0, 0.0)
+        run_chunk(st, 0, 16)  # one-off allocations (caches) outside the measurement
+        tracemalloc.start()
+        try:
+            res = run_chunk(st, 0, 16)
+            held.append(tracemalloc.get_traced_memory()[0])  # with the result alive
+        finally:
+            tracemalloc.stop()
+        assert res.trace is None
+        assert res.steps == round(duration / robot.controller.period_s) + 1
+        del res
+    assert abs(held[1] - held[0]) < 8192, held
+
+
+# ----------------------------------------------------------------- the C backend
+def test_c_backend_study_matches_numpy_and_its_own_chunks() -> None:
+    """``--backend c``: every chunk builds the generated C evaluator; the per-robot numbers
+    equal the NumPy backend's within the C tolerance (the evaluators differ in the last bits,
+    which the controller's 1 nm motor resolution absorbs) and do not depend on the chunks."""
+    import shutil
+    from dataclasses import replace
+
+    from fuzzydsl.experiments.batch_run import _evaluator
+
+    if shutil.which("cc") is None and shutil.which("gcc") is None:
+        pytest.skip("no C compiler")
+    st_c = replace(study("flc"), backend="c")
+    n = 3
+    c_whole = _fields([run_chunk(st_c, 0, n)])
+    assert type(_evaluator(st_c.rules_text, "c")).__module__.startswith("fuzzydsl.backends.c")
+    _assert_same(c_whole, _fields([run_chunk(st_c, 0, 1), run_chunk(st_c, 1, n)]))
+    numpy_whole = _fields([run_chunk(study("flc"), 0, n)])
+    assert np.isfinite(c_whole["rmse_mm"]).all()
+    assert np.abs(c_whole["rmse_mm"] - numpy_whole["rmse_mm"]).max() < 1e-6
+    assert np.abs(c_whole["max_error_mm"] - numpy_whole["max_error_mm"]).max() < 1e-6
+    assert np.array_equal(c_whole["values"], numpy_whole["values"])
+
