@@ -26,9 +26,24 @@ the maximum of each sub-interval's quadratic (ends or vertex); the smallest/larg
 it is attained, and for the mean the measure-weighted mean of the maximal set (the mean of its
 points when it has no length). Within ``1e-12`` of the maximum counts as maximal.
 
-Outside these conditions (Gaussian, bell, sigmoid, cosine... terms; algebraic/bounded sums;
-function terms; infinite ranges) :func:`lower` raises :class:`FzError` saying why: those
-integrals have no closed form here, use a resolution.
+Terms with no closed form here (Gaussian, bell, sigmoid, cosine, spike, semi-ellipse... and a
+Π-shape whose flanks overlap) are replaced by a piecewise-quadratic interpolant, built once
+at lowering by adaptive bisection until it is within :data:`QUADRATURE_TOL` (times the term's
+height) of the term at 17 points of every piece; pieces where the term stays below that are
+0. Everything above then holds for the interpolant, so the one error is that of the
+memberships, ``eps`` = :data:`QUADRATURE_TOL` x height (checked at those points, not proven
+between them). Since ``I`` and ``maximum`` are 1-Lipschitz in ``mu`` (a sum: K-Lipschitz for K
+activations), ``|y~ - y| <= K eps`` and the centroid moves by at most
+
+    |c~ - c| = |int (x - c) (y~ - y) dx| / int y~ <= K eps (hi - lo)^2 / int y~
+
+(:func:`centroid_bound`), i.e. ``K eps (hi - lo) / mean(y~)`` of the range: about 1e-8 of it
+for a set of mean height 0.1. The bisector and the maxima are those of the interpolant (no
+bound in ``x``: a flat top may move anywhere along it). A term the interpolant cannot follow
+in :data:`MAX_APPROX_PIECES` pieces (a jump, an unbounded slope) is refused.
+
+Outside these conditions (algebraic/bounded sums; function and Takagi-Sugeno terms; infinite
+ranges) :func:`lower` raises :class:`FzError` saying why: use a resolution.
 """
 
 from __future__ import annotations
@@ -56,6 +71,12 @@ EXACT_AGGREGATIONS = ("maximum", "unbounded_sum")
 GL2 = (0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0))
 #: relative tolerance of "equal to the maximum" for the maxima defuzzifiers
 MAX_TOL = 1e-12
+#: largest error (times the term's height) of the interpolant of a term with no closed form
+QUADRATURE_TOL = 1e-8
+#: most pieces one term's interpolant may have
+MAX_APPROX_PIECES = 4096
+#: kinds that are no function of the output's x alone (no integral to approximate)
+NOT_APPROXIMABLE = frozenset({"constant", "linear", "function"})
 
 
 def breakpoints(term: ir.Term) -> list[float]:
@@ -97,6 +118,8 @@ class ExactForm:
     maximum: float
     pieces: tuple[Piece, ...]
     terms: tuple[str, ...]
+    #: the largest membership error of the pieces (0: closed form; see the module docstring)
+    tolerance: float = 0.0
 
 
 def _why_not(o: ir.OutputVariable, implications: Sequence[str]) -> str | None:
@@ -110,55 +133,153 @@ def _why_not(o: ir.OutputVariable, implications: Sequence[str]) -> str | None:
             return (f"implication '{imp}' (exact integration supports "
                     f"{', '.join(EXACT_IMPLICATIONS)})")
     for t in o.terms:
-        if t.kind not in PIECEWISE_POLYNOMIAL:
-            return f"term '{t.name}' is a {t.kind}, not piecewise polynomial (no closed form)"
-        if t.kind == "pi_shape" and float(t.params[1]) > float(t.params[2]):
-            return f"term '{t.name}': a pi_shape whose flanks overlap is of degree 4"
+        if t.kind in NOT_APPROXIMABLE and not closed_form(t):
+            return f"term '{t.name}' is a {t.kind} term, not a fuzzy set of the output"
         if not all(math.isfinite(float(v)) or t.kind in ("triangle", "trapezoid")
                    for v in t.params):
             return f"term '{t.name}' has infinite parameters"
     return None
 
 
-def _fit(term: ir.Term, lo: float, hi: float) -> tuple[float, float, float]:
-    """The term's quadratic on ``[lo, hi]`` in ``t = x - lo``, interpolated at interior
-    points (so a jump at an end does not matter), checked at two more."""
-    deg = PIECEWISE_POLYNOMIAL[term.kind]
-    h = hi - lo
-    ts = np.array([0.25, 0.5, 0.75]) * h
+def closed_form(term: ir.Term) -> bool:
+    """Whether the term is a polynomial of degree <= 2 between its breakpoints."""
+    if term.kind not in PIECEWISE_POLYNOMIAL:
+        return False
+    return not (term.kind == "pi_shape" and float(term.params[1]) > float(term.params[2]))
+
+
+def _membership(term: ir.Term, x: Array) -> Array:
     with np.errstate(all="ignore"):
-        mu = np.asarray(term_membership(term, lo + ts), dtype=float).reshape(-1)
-        if mu.size == 1:
-            mu = np.repeat(mu, 3)
+        mu = np.asarray(term_membership(term, x), dtype=float)
+    return np.broadcast_to(mu, x.shape).copy()
+
+
+def _interpolants(term: ir.Term, a: Array, b: Array) -> tuple[Array, Array, Array]:
+    """Per piece ``[a_i, b_i]``: the quadratic through the term at a quarter, half and three
+    quarters (``(n, 3)`` coefficients in ``t = x - a_i``), its largest error at 17 points of
+    the piece (ends included; inf where the term is not finite) and the term's largest
+    magnitude there."""
+    h = (b - a)[:, None]
+    ts = np.array([0.25, 0.5, 0.75])[None, :] * h
+    mu = _membership(term, a[:, None] + ts)
+    d1 = (mu[:, 1] - mu[:, 0]) / (ts[:, 1] - ts[:, 0])
+    d2 = (mu[:, 2] - mu[:, 1]) / (ts[:, 2] - ts[:, 1])
+    c2 = (d2 - d1) / (ts[:, 2] - ts[:, 0])
+    c1 = d1 - c2 * (ts[:, 0] + ts[:, 1])
+    c0 = mu[:, 0] - c1 * ts[:, 0] - c2 * ts[:, 0] ** 2
+    check = np.linspace(0.0, 1.0, 17)[None, :] * h
+    want = _membership(term, a[:, None] + check)
+    with np.errstate(all="ignore"):
+        err = np.abs(c0[:, None] + check * (c1[:, None] + check * c2[:, None]) - want)
+        err = np.where(np.isfinite(want) & np.isfinite(err), err, np.inf).max(axis=1)
+        big = np.abs(want).max(axis=1)
+    return np.stack([c0, c1, c2], axis=1), err, big
+
+
+def approximate(term: ir.Term, lo: float, hi: float
+                ) -> list[tuple[float, float, tuple[float, float, float]]]:
+    """A piecewise-quadratic interpolant of a term with no closed form on ``[lo, hi]``:
+    ``(a, b, (c0, c1, c2))`` pieces (``t = x - a``) within ``QUADRATURE_TOL x height`` of it at
+    17 points of each piece, 0 where the term and the quadratic stay below half that. Starts
+    from 64 equal pieces cut also at every parameter inside the range (centres, ends), then
+    halves the pieces that are not yet close enough, all of one round at once."""
+    eps = QUADRATURE_TOL * max(abs(float(term.height)), 1e-300)
+    cuts = set(np.linspace(lo, hi, 65).tolist())
+    cuts.update(float(v) for v in term.params if lo < float(v) < hi)
+    edges = np.array(sorted(cuts))
+    a, b = edges[:-1], edges[1:]
+    done: list[tuple[float, float, tuple[float, float, float]]] = []
+    while a.size:
+        c, err, big = _interpolants(term, a, b)
+        ok = err <= eps
+        w = b - a
+        zero = ok & (big <= 0.5 * eps) & (
+            np.abs(c[:, 0]) + np.abs(c[:, 1]) * w + np.abs(c[:, 2]) * w * w <= 0.5 * eps)
+        for i in np.flatnonzero(ok):
+            coef = (0.0, 0.0, 0.0) if zero[i] else tuple(float(v) for v in c[i])
+            done.append((float(a[i]), float(b[i]), coef))  # type: ignore[arg-type]
+        a, b = a[~ok], b[~ok]
+        m = 0.5 * (a + b)
+        stuck = ~((a < m) & (m < b))
+        if np.any(stuck) or len(done) + 2 * a.size > MAX_APPROX_PIECES:
+            where = float(a[np.argmax(stuck)]) if np.any(stuck) else float(a[0])
+            raise FzError(f"term '{term.name}' ({term.kind}) has no piecewise-quadratic "
+                          f"interpolant within {QUADRATURE_TOL:g} of its height in "
+                          f"{MAX_APPROX_PIECES} pieces (near x = {where!r})", term.span,
+                          hint="use a resolution instead of 'exact'")
+        a, b = np.concatenate([a, m]), np.concatenate([m, b])
+    done.sort(key=lambda p: p[0])
+    return done
+
+
+def _pieces_of(approx: list[tuple[float, float, tuple[float, float, float]]], lo: Array,
+               hi: Array) -> Array:
+    """The interpolant on each ``[lo_i, hi_i]`` (each inside one of its pieces) in
+    ``t = x - lo_i`` (``(n, 3)``)."""
+    starts = np.array([p[0] for p in approx])
+    ends = np.array([p[1] for p in approx])
+    coef = np.array([p[2] for p in approx], dtype=float).reshape(-1, 3)
+    k = np.maximum(np.searchsorted(starts, lo, side="right") - 1, 0)
+    assert np.all((starts[k] <= lo) & (hi <= ends[k]))
+    s = lo - starts[k]
+    c0, c1, c2 = coef[k, 0], coef[k, 1], coef[k, 2]
+    # c0 + c1 u + c2 u^2 in t = u - s
+    return np.stack([c0 + s * (c1 + s * c2), c1 + 2.0 * c2 * s, c2], axis=1)
+
+
+def centroid_bound(form: ExactForm, area: Array, activations: int = 1) -> Array:
+    """The stated bound on the error of the exact centroid (in x) from the interpolated
+    terms: ``activations x tolerance x (hi - lo)^2 / area`` (0 for a closed form; pass the
+    number of activations for a sum, 1 for maximum)."""
+    with np.errstate(all="ignore"):
+        w = form.maximum - form.minimum
+        return np.where(form.tolerance > 0.0,
+                        activations * form.tolerance * w * w / np.asarray(area, dtype=float),
+                        0.0)
+
+
+def _fit(term: ir.Term, lo: Array, hi: Array) -> Array:
+    """The closed-form term's quadratic on each ``[lo_i, hi_i]`` in ``t = x - lo_i``
+    (``(n, 3)``), interpolated at interior points (so a jump at an end does not matter),
+    checked at two more."""
+    deg = PIECEWISE_POLYNOMIAL[term.kind]
+    h = (hi - lo)[:, None]
+    ts = np.array([0.25, 0.5, 0.75])[None, :] * h
+    mu = _membership(term, lo[:, None] + ts)
     if not np.all(np.isfinite(mu)):
-        raise FzError(f"term '{term.name}' is not finite on [{lo!r}, {hi!r}]", term.span)
+        bad = int(np.flatnonzero(~np.all(np.isfinite(mu), axis=1))[0])
+        raise FzError(f"term '{term.name}' is not finite on [{lo[bad]!r}, {hi[bad]!r}]",
+                      term.span)
+    zero = np.zeros(len(lo))
     if deg == 0:
-        c = (float(mu[1]), 0.0, 0.0)
+        c = np.stack([mu[:, 1], zero, zero], axis=1)
     elif deg == 1:
-        c1 = (mu[2] - mu[0]) / (ts[2] - ts[0])
-        c = (float(mu[1] - c1 * ts[1]), float(c1), 0.0)
+        c1 = (mu[:, 2] - mu[:, 0]) / (ts[:, 2] - ts[:, 0])
+        c = np.stack([mu[:, 1] - c1 * ts[:, 1], c1, zero], axis=1)
     else:
         # Newton form through the three points, expanded
-        d1 = (mu[1] - mu[0]) / (ts[1] - ts[0])
-        d2 = (mu[2] - mu[1]) / (ts[2] - ts[1])
-        c2 = (d2 - d1) / (ts[2] - ts[0])
-        c1 = d1 - c2 * (ts[0] + ts[1])
-        c0 = mu[0] - c1 * ts[0] - c2 * ts[0] ** 2
-        c = (float(c0), float(c1), float(c2))
-    check = np.array([0.1, 0.9]) * h
-    with np.errstate(all="ignore"):
-        want = np.asarray(term_membership(term, lo + check), dtype=float).reshape(-1)
-    got = c[0] + c[1] * check + c[2] * check ** 2
-    scale = 1.0 + float(np.max(np.abs(mu)))
-    if not np.all(np.abs(got - want) <= 1e-9 * scale):
+        d1 = (mu[:, 1] - mu[:, 0]) / (ts[:, 1] - ts[:, 0])
+        d2 = (mu[:, 2] - mu[:, 1]) / (ts[:, 2] - ts[:, 1])
+        c2 = (d2 - d1) / (ts[:, 2] - ts[:, 0])
+        c1 = d1 - c2 * (ts[:, 0] + ts[:, 1])
+        c0 = mu[:, 0] - c1 * ts[:, 0] - c2 * ts[:, 0] ** 2
+        c = np.stack([c0, c1, c2], axis=1)
+    check = np.array([0.1, 0.9])[None, :] * h
+    want = _membership(term, lo[:, None] + check)
+    got = c[:, :1] + check * (c[:, 1:2] + check * c[:, 2:3])
+    scale = 1.0 + np.max(np.abs(mu), axis=1, keepdims=True)
+    bad = ~np.all(np.abs(got - want) <= 1e-9 * scale, axis=1)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
         raise FzError(f"term '{term.name}' is not a polynomial of degree {deg} on "
-                      f"[{lo!r}, {hi!r}]", term.span)
+                      f"[{lo[i]!r}, {hi[i]!r}]", term.span)
     return c
 
 
 def lower(o: ir.OutputVariable, implications: Sequence[str]) -> ExactForm:
     """The pieces of output ``o`` for exact integration (``implications``: those of the rule
-    blocks that conclude on it). Raises :class:`FzError` where no closed form applies."""
+    blocks that conclude on it); terms with no closed form by their interpolant. Raises
+    :class:`FzError` where neither applies."""
     why = _why_not(o, implications)
     if why is not None:
         raise FzError(f"output '{o.name}' cannot be integrated exactly: {why}",
@@ -166,17 +287,26 @@ def lower(o: ir.OutputVariable, implications: Sequence[str]) -> ExactForm:
                       hint="use a resolution instead of 'exact'")
     lo, hi = float(o.minimum), float(o.maximum)
     cuts = {lo, hi}
-    for t in o.terms:
-        cuts.update(b for b in breakpoints(t) if lo < b < hi)
-    edges = sorted(cuts)
+    approx = {}
+    tol = 0.0
+    for j, t in enumerate(o.terms):
+        if closed_form(t):
+            cuts.update(b for b in breakpoints(t) if lo < b < hi)
+        else:
+            approx[j] = approximate(t, lo, hi)
+            cuts.update(p[0] for p in approx[j])
+            tol = max(tol, QUADRATURE_TOL * abs(float(t.height)))
+    edges = np.array(sorted(cuts))
+    a, b = edges[:-1], edges[1:]
+    a, b = a[b > a], b[b > a]
+    per_term = [_pieces_of(approx[j], a, b) if j in approx else _fit(t, a, b)
+                for j, t in enumerate(o.terms)]
     pieces = []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        if not b > a:
-            continue
-        coef = tuple(_fit(t, a, b) for t in o.terms)
+    for i in range(len(a)):
+        coef = tuple((float(c[i, 0]), float(c[i, 1]), float(c[i, 2])) for c in per_term)
         zero = tuple(c == (0.0, 0.0, 0.0) for c in coef)
-        pieces.append(Piece(a, b, coef, zero))
-    return ExactForm(lo, hi, tuple(pieces), tuple(t.name for t in o.terms))
+        pieces.append(Piece(float(a[i]), float(b[i]), coef, zero))
+    return ExactForm(lo, hi, tuple(pieces), tuple(t.name for t in o.terms), tol)
 
 
 # ------------------------------------------------------------------ run time (NumPy)
@@ -226,52 +356,59 @@ def active(form: ExactForm, piece: Piece, terms: Sequence[int], aggregation: str
             if not (skip and piece.zero[t] and implications[a] != "bounded_difference")]
 
 
-def cut_points(piece: Piece, terms: Sequence[int], implications: Sequence[str],
-               aggregation: str, D: Array, acts: Sequence[int]) -> Array:
-    """``(N, K)`` candidate points ``t`` in ``(0, h)`` where ``y`` may change formula
-    (NaN: none), unsorted."""
-    h = piece.hi - piece.lo
-    cols: list[Array] = []
-    for a in acts:
-        c0, c1, c2 = piece.coef[terms[a]]
-        imp = implications[a]
-        if imp == "minimum":
-            cols += quadratic_roots(c0 - D[:, a], c1, c2, h)
-        elif imp == "bounded_difference":
-            cols += quadratic_roots(c0 - (1.0 - D[:, a]), c1, c2, h)
+def _chunk_cut_points(coef: Array, h: Array, implications: Sequence[str],
+                      aggregation: str, same: Sequence[Sequence[bool]], D: Array) -> Array:
+    """``(N, P, K)`` candidate points ``t`` in ``(0, h)`` of P pieces where ``y`` may change
+    formula (NaN: none), unsorted. ``coef``: ``(P, A, 3)`` the activations' quadratics;
+    ``same[a][b]``: activations of the same term and implication (they never cross)."""
+    n, na = D.shape
+    shape = (n, len(h))
+    polys: list[tuple[Array, Array, Array]] = []
+    for a in range(na):
+        c0, c1, c2 = (coef[None, :, a, k] for k in range(3))
+        d = D[:, a:a + 1]
+        if implications[a] == "minimum":
+            polys.append((c0 - d, c1, c2))
+        elif implications[a] == "bounded_difference":
+            polys.append((c0 - (1.0 - d), c1, c2))
     if aggregation == "maximum":
-        for i, a in enumerate(acts):
-            for b in acts[i + 1:]:
-                if terms[a] == terms[b] and implications[a] == implications[b]:
+        for a in range(na):
+            for b in range(a + 1, na):
+                if same[a][b]:
                     continue
-                ca, cb = piece.coef[terms[a]], piece.coef[terms[b]]
-                for al_a, be_a in _branches(implications[a], D[:, a]):
-                    for al_b, be_b in _branches(implications[b], D[:, b]):
-                        e0 = al_a - al_b + be_a * ca[0] - be_b * cb[0]
-                        e1 = be_a * ca[1] - be_b * cb[1]
-                        e2 = be_a * ca[2] - be_b * cb[2]
-                        cols += quadratic_roots(e0, e1, e2, h)
-    n = D.shape[0]
-    return np.stack(cols, axis=1) if cols else np.empty((n, 0))
+                ca, cb = coef[None, :, a, :], coef[None, :, b, :]
+                for al_a, be_a in _branches(implications[a], D[:, a:a + 1]):
+                    for al_b, be_b in _branches(implications[b], D[:, b:b + 1]):
+                        polys.append((al_a - al_b + be_a * ca[..., 0] - be_b * cb[..., 0],
+                                      be_a * ca[..., 1] - be_b * cb[..., 1],
+                                      be_a * ca[..., 2] - be_b * cb[..., 2]))
+    if not polys:
+        return np.empty(shape + (0,))
+    e0, e1, e2 = (np.stack([np.broadcast_to(p[k], shape) for p in polys], axis=2)
+                  for k in range(3))
+    r1, r2 = quadratic_roots(e0, e1, e2, h[None, :, None])
+    return np.concatenate([r1, r2], axis=2)
 
 
-def y_at(piece: Piece, terms: Sequence[int], implications: Sequence[str], aggregation: str,
-         D: Array, acts: Sequence[int], t: Array) -> Array:
-    """The aggregated set at local points ``t`` (``(N, ...)``)."""
+def _chunk_y(coef: Array, implications: Sequence[str], aggregation: str, D: Array,
+             t: Array) -> Array:
+    """The aggregated set at local points ``t`` (``(N, P, ...)``) of P pieces."""
     y = np.zeros(t.shape)
-    ext = (slice(None),) + (None,) * (t.ndim - 1)
-    for a in acts:
-        c0, c1, c2 = piece.coef[terms[a]]
+    ext = (None, slice(None)) + (None,) * (t.ndim - 2)
+    dext = (slice(None),) + (None,) * (t.ndim - 1)
+    for a in range(D.shape[1]):
+        c0, c1, c2 = (coef[:, a, k][ext] for k in range(3))
         mu = c0 + t * (c1 + t * c2)
-        v = _implied(implications[a], D[:, a][ext], mu)
+        v = _implied(implications[a], D[:, a][dext], mu)
         y = np.maximum(y, v) if aggregation == "maximum" else y + v
     return y
 
 
 @dataclass
 class Cells:
-    """Every row's sub-intervals ``[x0, x1]`` (``(N, S)``, global x, zero-length padding) and
-    the set there: ``area``, ``moment`` (of ``x``) and the quadratic of ``y`` in
+    """Every row's sub-intervals ``[x0, x1]`` (``(N, S)``, global x; those of positive width
+    in increasing order, zero-width padding where a row has fewer than another) and the set
+    there: ``area``, ``moment`` (of ``x``) and the quadratic of ``y`` in
     ``s = x - x0`` (``q0, q1, q2``)."""
 
     x0: Array
@@ -281,44 +418,69 @@ class Cells:
     q: tuple[Array, Array, Array]
 
 
+#: about how many floats one chunk of pieces may hold while it is cut and integrated
+CHUNK_FLOATS = 1 << 21
+
+
 def cells(form: ExactForm, terms: Sequence[int], implications: Sequence[str],
           aggregation: str, D: Array) -> Cells:
     """Cut every piece at its run-time points and integrate each sub-interval exactly.
 
     ``terms[a]``: the output term index of activation ``a`` (column ``a`` of ``D``, its
-    triggered degree: 0 when not triggered)."""
+    triggered degree: 0 when not triggered). Pieces are handled a chunk at a time, all rows
+    and all pieces of the chunk at once; the sub-intervals of zero width are left out."""
     D = np.atleast_2d(np.asarray(D, dtype=float))
-    n = D.shape[0]
+    n, na = D.shape
+    live = [pc for pc in form.pieces if active(form, pc, terms, aggregation, implications)]
+    if not live or na == 0:
+        z = np.zeros((n, 0))
+        return Cells(z, z, z, z, (z, z, z))
+    coef_all = np.array([[pc.coef[t] for t in terms] for pc in live], dtype=float)
+    lo_all = np.array([pc.lo for pc in live])
+    h_all = np.array([pc.hi - pc.lo for pc in live])
+    same = [[terms[a] == terms[b] and implications[a] == implications[b] for b in range(na)]
+            for a in range(na)]
+    n_cut = sum(2 for i in implications if i in ("minimum", "bounded_difference"))
+    if aggregation == "maximum":
+        n_cut += 8 * na * na
+    step = max(1, CHUNK_FLOATS // max(1, n * (n_cut + 2) * 4))
     parts: dict[str, list[Array]] = {k: [] for k in ("x0", "x1", "area", "moment",
                                                      "q0", "q1", "q2")}
-    for piece in form.pieces:
-        acts = active(form, piece, terms, aggregation, implications)
-        h = piece.hi - piece.lo
-        if not acts:
-            continue
-        cuts = cut_points(piece, terms, implications, aggregation, D, acts)
-        cuts = np.sort(np.where(np.isnan(cuts), h, cuts), axis=1)
-        edges = np.concatenate([np.zeros((n, 1)), cuts, np.full((n, 1), h)], axis=1)
-        u0, u1 = edges[:, :-1], edges[:, 1:]
+    for start in range(0, len(live), step):
+        sl = slice(start, start + step)
+        coef, lo, h = coef_all[sl], lo_all[sl], h_all[sl]
+        cuts = _chunk_cut_points(coef, h, implications, aggregation, same, D)
+        hh = np.broadcast_to(h[None, :, None], cuts.shape)
+        cuts = np.sort(np.where(np.isnan(cuts), hh, cuts), axis=2)
+        p = len(h)
+        edges = np.concatenate([np.zeros((n, p, 1)), cuts,
+                                np.broadcast_to(h[None, :, None], (n, p, 1))], axis=2)
+        u0, u1 = edges[..., :-1], edges[..., 1:]
+        w = u1 - u0
+        # keep the sub-intervals of positive width (their order kept), padded per chunk
+        order = np.argsort(w <= 0.0, axis=2, kind="stable")
+        m = max(1, int((w > 0.0).sum(axis=2).max()))
+        order = order[..., :m]
+        u0 = np.take_along_axis(u0, order, axis=2)
+        u1 = np.take_along_axis(u1, order, axis=2)
         w = u1 - u0
         nodes = np.stack([u0 + g * w for g in GL2], axis=-1)
-        yv = y_at(piece, terms, implications, aggregation, D, acts, nodes)
+        yv = _chunk_y(coef, implications, aggregation, D, nodes)
         area = 0.5 * w * yv.sum(axis=-1)
-        moment = 0.5 * w * ((piece.lo + nodes) * yv).sum(axis=-1)
+        moment = 0.5 * w * ((lo[None, :, None, None] + nodes) * yv).sum(axis=-1)
         # the quadratic of y on each cell from three interior points (max/bisector)
         s3 = np.stack([0.25 * w, 0.5 * w, 0.75 * w], axis=-1)
-        y3 = y_at(piece, terms, implications, aggregation, D, acts, u0[..., None] + s3)
+        y3 = _chunk_y(coef, implications, aggregation, D, u0[..., None] + s3)
         with np.errstate(all="ignore"):
             qw = np.where(w > 0, w, 1.0)
             q2 = 8.0 * (y3[..., 0] - 2.0 * y3[..., 1] + y3[..., 2]) / (qw * qw)
             q1 = 2.0 * (y3[..., 2] - y3[..., 0]) / qw - q2 * qw
             q0 = y3[..., 1] - q1 * 0.5 * qw - q2 * 0.25 * qw * qw
-        for k, v in (("x0", piece.lo + u0), ("x1", piece.lo + u1), ("area", area),
-                     ("moment", moment), ("q0", q0), ("q1", q1), ("q2", q2)):
-            parts[k].append(v)
-    if not parts["x0"]:
-        z = np.zeros((n, 0))
-        return Cells(z, z, z, z, (z, z, z))
+        x0 = lo[None, :, None] + u0
+        x1 = lo[None, :, None] + u1
+        for k, v in (("x0", x0), ("x1", x1), ("area", area), ("moment", moment),
+                     ("q0", q0), ("q1", q1), ("q2", q2)):
+            parts[k].append(v.reshape(n, -1))
     cat = {k: np.concatenate(v, axis=1) for k, v in parts.items()}
     return Cells(cat["x0"], cat["x1"], cat["area"], cat["moment"],
                  (cat["q0"], cat["q1"], cat["q2"]))
@@ -427,4 +589,14 @@ def defuzzify(form: ExactForm, kind: str, terms: Sequence[int], implications: Se
     """The exact value of defuzzifier ``kind`` per row of ``D`` (``(N, A)`` triggered
     degrees, 0 where not triggered)."""
     D = np.atleast_2d(np.asarray(D, dtype=float))
+    if aggregation == "maximum":
+        # max_k I(d_k, mu) = I(max_k d_k, mu) for these implications (all non-decreasing in
+        # d): one activation per (term, implication), fewer cut points, the same set
+        keys = list(dict.fromkeys(zip(terms, implications, strict=True)))
+        if len(keys) < len(terms):
+            J = np.zeros((D.shape[0], len(keys)))
+            for col, key in enumerate(zip(terms, implications, strict=True)):
+                j = keys.index(key)
+                J[:, j] = np.maximum(J[:, j], D[:, col])
+            terms, implications, D = [k[0] for k in keys], [k[1] for k in keys], J
     return EXACT[kind](cells(form, terms, implications, aggregation, D))
