@@ -546,6 +546,20 @@ def _drop_unused(body: list[str], members: list[str], real: str
     return [x for w, x in lines if w == "b"], [x for w, x in lines if w == "m"]
 
 
+def _float_ill_lines(system: ir.System) -> list[str]:
+    """The header's list of outputs float cannot hold to 1e-5 of the range, wrapped for a
+    comment (names are C identifiers, reasons our own text: nothing can close the comment)."""
+    import textwrap
+
+    from fuzzydsl.semantics.conditioning import float_ill_conditioned
+
+    lines: list[str] = []
+    for name, why in float_ill_conditioned(system).items():
+        lines += textwrap.wrap(f"{name}: {why}.", width=92, initial_indent="  ",
+                               subsequent_indent="    ")
+    return lines
+
+
 def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
             tables: str = "auto", rule_tables: str = "auto") -> dict[str, Any]:
     """The template view of ``system`` for C type ``real`` and name ``prefix``; ``tables``
@@ -625,6 +639,7 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "body": body,
         "used": sorted(used),
         "libm": libm,
+        "float_ill": _float_ill_lines(system) if r.ctype == "float" else [],
         "gl2": GL2,
         "max_tol": MAX_TOL,
         "neg_inf": r.lit(-math.inf),

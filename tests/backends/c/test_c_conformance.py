@@ -24,6 +24,7 @@ from c_support import (
 
 from fuzzydsl.backends.c.build import compile_many
 from fuzzydsl.backends.numpy import NumpyEvaluator
+from fuzzydsl.semantics.conditioning import float_ill_conditioned
 
 FILES = example_files()
 IDS = [file_id(p) for p in FILES]
@@ -72,6 +73,8 @@ def test_float_exceptions_are_real(compiled: tuple[str, dict]) -> None:
         path = next(p for p in FILES if p.stem == stem)
         system = load(path)
         j = system.output_names.index(name)
+        # and the float header states it (the same list the strict fuzzer exempts)
+        assert name in float_ill_conditioned(system), (stem, name)
         X = random_inputs(system, ROWS, seed=stable_seed(path)).astype(np.float32).astype(float)
         ref = NumpyEvaluator(system).evaluate(X)
         err = scaled_error(system, ref, evaluators[path].evaluate(X), real == "float")[:, j]

@@ -1,10 +1,11 @@
 """The cross-backend fuzzer for the C backend: every random system compiles under the strict
 flags (gcc and clang, double and float; the native evaluator too), and its values equal
 NumPy's on rows with NaN, +-inf, huge and subnormal inputs: double within 1e-12 of the output
-range; float is compared with NumPy on the binary32-rounded system (relative to the larger of
-the range and the value, outside the exception the float header states) and its error recorded
-in FLOAT_ERRORS, not asserted (see the note there; the examples' float agreement on such rows
-is asserted in test_c_conformance). Systems are drawn in batches that share one compiler run."""
+range; float equals NumPy on the binary32-rounded system within 1e-5 (of the larger of the
+range and the value), except where the float header states why not: degrees below binary32's
+normal range (per row), and the outputs semantics.conditioning names (discontinuous or
+ill-conditioned in the degrees; named in the failure text and the header). Systems are drawn
+in batches that share one compiler run."""
 
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.semantics.conditioning import float_ill_conditioned
 from fuzzydsl.semantics.reference import ReferenceEvaluator
 from fuzzydsl.testing import systems
 
@@ -30,8 +32,6 @@ DOUBLE_TOL = 1e-12
 FLOAT_TOL = 1e-5
 #: beyond NaN/inf: far out of range, huge, subnormal in binary32, negative zero
 SPECIALS = (np.nan, np.inf, -np.inf, 1e30, -1e30, 1e-41, -1e-41, -0.0, 1e8, -1e8)
-#: the largest float error (fraction of max(range, |value|)) of each system checked
-FLOAT_ERRORS: list[float] = []
 
 
 def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
@@ -121,18 +121,16 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
                         [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
                 err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
                 err = np.where(float_exempt(s, X), 0.0, err)
-                # measured (FLOAT_ERRORS), not asserted: operators that are discontinuous in
-                # the membership (drastic product/sum, nilpotent minimum, activation
-                # thresholds, maxima ties) decide differently when binary32 rounds a
-                # membership onto the edge (e.g. a bell rounding to exactly 1); one drawn
-                # system reaches 2.7e-5 of the range, one gives a number where NumPy has NaN
-                FLOAT_ERRORS.append(float(np.max(err, initial=0.0)))
-                continue
+                # outputs float cannot hold by construction (the header lists them, why)
+                ill = float_ill_conditioned(s)
+                err = np.where(np.array([o.name in ill for o in s.outputs])[None, :], 0.0, err)
             if not np.all(err <= tol):
                 i, j = np.unravel_index(int(np.argmax(err)), err.shape)
+                exempt = (f"; exempt outputs: {float_ill_conditioned(s)}" if real == "float"
+                          else "")
                 pytest.fail(f"{real}: {s.outputs[j].name} at row {X[i].tolist()}: C {got[i, j]!r}"
-                            f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)\n"
-                            + fuzzydsl.to_text(s))
+                            f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)"
+                            f"{exempt}\n" + fuzzydsl.to_text(s))
 
 
 #: C exact defuzzification against NumPy's exact one (double), fraction of the range
