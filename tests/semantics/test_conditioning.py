@@ -56,8 +56,8 @@ def test_continuous_system_has_no_exception() -> None:
     ({"dfz": "largest_of_maximum"}, "largest_of_maximum"),
     ({"imp": "implication nilpotent_minimum"}, "implication nilpotent_minimum"),
     ({"agg": "aggregate drastic_sum"}, "aggregation drastic_sum"),
-    ({"dfz": "weighted_average", "term": "s_shape(0, 1)", **WEIGHTED}, "Tsukamoto inverse of s_shape"),
-    ({"dfz": "weighted_sum", "term": "sigmoid(0.5, 10)", **WEIGHTED}, "Tsukamoto inverse of sigmoid"),
+    ({"dfz": "weighted_average", "term": "s_shape(0, 1)", **WEIGHTED}, "inverse of s_shape"),
+    ({"dfz": "weighted_sum", "term": "sigmoid(0.5, 10)", **WEIGHTED}, "inverse of sigmoid"),
 ])
 def test_each_class_is_named(changes: dict[str, str], word: str) -> None:
     got = ill(**changes)
