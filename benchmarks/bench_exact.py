@@ -4,9 +4,11 @@ Derived, not copied: ``rules/cr3/flc.fz`` with ``resolution="exact"`` on every o
 (``fuzzydsl.interop.with_integration``). Prints, for both variants: the largest difference of
 the ten outputs on random inputs (fraction of the range), the NumPy backend's CPU time per row
 for 1, 100 and 10,000 rows per call, the closed-loop RMSE of the circle and dual-loop paths on
-the simulated robot (same seed), and their ratio.
+the simulated robot (same noise seeds for both), and their ratio; with several ``--seeds`` the
+per-seed ratios and their mean and standard deviation (a difference smaller than the spread
+over seeds is noise, not a property of the defuzzification).
 
-Run: ``python benchmarks/bench_exact.py [--paths circle,dual-loop]``.
+Run: ``python benchmarks/bench_exact.py [--paths circle,dual-loop] [--seeds 0,1,2,3,4]``.
 """
 
 from __future__ import annotations
@@ -36,6 +38,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--paths", default="circle,dual-loop")
     parser.add_argument("--backend", default="c", choices=("c", "numpy"))
+    parser.add_argument("--seeds", default="0", help="plant noise seeds, comma-separated")
+    parser.add_argument("--no-timing", action="store_true", help="closed loop only")
     args = parser.parse_args(argv)
     systems = variants()
     base = systems["sampled (201)"]
@@ -50,6 +54,8 @@ def main(argv: list[str] | None = None) -> int:
     # NumPy backend: one row per call and batches (CPU time per row; a shared machine
     # inflates wall time)
     for name, system in systems.items():
+        if args.no_timing:
+            break
         ev = fuzzydsl.compile(system, target="numpy")
         cells = []
         for n in (1, 100, 10_000):
@@ -63,16 +69,25 @@ def main(argv: list[str] | None = None) -> int:
         print(f"NumPy {name:14s} us/row (CPU) " + ", ".join(cells))
     # the fast PCC plant: the comparison is of two defuzzifications, not of plants
     robot = load_robot(str(REPO_ROBOT), ["plant.model=pcc"])
+    seeds = [int(x) for x in args.seeds.split(",")]
+    evaluators = {k: fuzzydsl.compile(s, target=args.backend) for k, s in systems.items()}
     for spec in args.paths.split(","):
         path = get_path(spec)
-        rmse = {}
-        for name, system in systems.items():
-            ctrl = FuzzyController(robot, evaluator=fuzzydsl.compile(system, target=args.backend))
-            res = run_path_following(robot, path, seed=0, ctrl=ctrl)
-            rmse[name] = metrics(res)["rmse_mm"]
-            print(f"{spec:10s} {name:14s} RMSE {rmse[name]:.4f} mm")
-        a, b = rmse["exact"], rmse["sampled (201)"]
-        print(f"{spec:10s} exact / sampled = {a / b:.4f} ({100 * (a / b - 1):+.2f} %)")
+        ratios = []
+        for seed in seeds:
+            rmse = {}
+            for name in systems:
+                ctrl = FuzzyController(robot, evaluator=evaluators[name])
+                res = run_path_following(robot, path, seed=seed, ctrl=ctrl)
+                rmse[name] = metrics(res)["rmse_mm"]
+            a, b = rmse["exact"], rmse["sampled (201)"]
+            ratios.append(a / b - 1)
+            print(f"{spec:10s} seed {seed}: sampled {b:.4f} mm, exact {a:.4f} mm "
+                  f"({100 * ratios[-1]:+.2f} %)", flush=True)
+        r = 100 * np.array(ratios)
+        spread = f" +- {r.std(ddof=1):.2f} (sd), range {r.min():+.2f}..{r.max():+.2f}" \
+            if len(r) > 1 else ""
+        print(f"{spec:10s} exact vs sampled over {len(r)} seeds: mean {r.mean():+.2f} %{spread}")
     return 0
 
 

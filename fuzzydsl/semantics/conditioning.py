@@ -7,20 +7,31 @@ Tsukamoto inverse whose derivative is unbounded as the degree reaches the term's
 binary32 rounds every degree by up to 6e-8 relative; near those points the rounding decides
 a different branch (any size of error) or is amplified to ~sqrt(6e-8) ~ 2.4e-4 of the term's
 span. Computing more carefully in float does not help: the degree itself is off. The float C
-header states these outputs (fuzzydsl.backends.c), and the float fuzzer exempts exactly them.
+header states these outputs (fuzzydsl.backends.c).
+
+Naming an output is a property of the system; whether a given row is near such a point is a
+property of the row: :func:`degree_sensitivity` evaluates the reference with every degree
+moved by a few binary32 rounding units and reports how far each output moves. The float
+fuzzer exempts only the named outputs on the rows where that is more than its tolerance;
+elsewhere they are held to it like any other output.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics.kinds import is_integral
+from fuzzydsl.semantics.reference import ReferenceEvaluator
 
 #: norms with a jump: drastic ones at a degree of exactly 1, nilpotent ones at a + b = 1
 DISCONTINUOUS_NORMS = frozenset(
     {"drastic_product", "drastic_sum", "nilpotent_minimum", "nilpotent_maximum"})
 #: activations that select rules by comparing degrees (ties, thresholds)
-SELECTING_ACTIVATIONS = frozenset({"highest", "lowest", "threshold"})
+SELECTING_ACTIVATIONS = frozenset({"highest", "lowest", "threshold", "first", "last"})
 #: defuzzifiers that pick a point of the maximum plateau (ties between clipped terms)
 MAXIMA_DEFUZZIFIERS = frozenset(
     {"smallest_of_maximum", "largest_of_maximum", "mean_of_maximum"})
@@ -59,7 +70,7 @@ def float_ill_conditioned(system: ir.System) -> dict[str, str]:
         if "or" in ops and b.disjunction in DISCONTINUOUS_NORMS:
             jumps.append(f"disjunction {b.disjunction}")
         if b.activation is not None and b.activation.kind in SELECTING_ACTIVATIONS:
-            jumps.append(f"activation {b.activation.kind} (ties between degrees)")
+            jumps.append(f"activation {b.activation.kind} (a degree at its threshold or tied)")
         for r in rules:
             for c in r.consequents:
                 o = by_name.get(c.variable)
@@ -83,3 +94,67 @@ def float_ill_conditioned(system: ir.System) -> dict[str, str]:
                 note(o.name, "Tsukamoto inverse of " + "/".join(singular)
                      + " (unbounded slope as the degree reaches the height)")
     return {o.name: "; ".join(reasons[o.name]) for o in system.outputs if o.name in reasons}
+
+
+#: how far the probe moves each degree, relative: 8 binary32 units in the last place, more
+#: than float's own error of a membership, a norm or a hedge on it
+DEGREE_REL = 2.0 ** -20
+#: binary32's smallest normal number: smaller degrees lose precision, below 1.4e-45 vanish
+FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
+
+
+class _Nudged(ReferenceEvaluator):
+    """The reference evaluator with every antecedent degree (memberships, hedged, normed),
+    every activation degree and every output membership on the integration grid multiplied
+    by ``1 + rel * sign``, signs per ``mode``: all up, all down, or drawn per degree; degrees
+    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees below binary32's
+    normal range become 0 instead (a jump at 0)."""
+
+    def __init__(self, system: ir.System, rel: float, mode: str, seed: int = 0) -> None:
+        super().__init__(system)
+        self._rel, self._mode = rel, mode
+        self._rng = np.random.default_rng(seed)
+
+    def _nudge(self, d: float) -> float:
+        if not np.isfinite(d) or d == 0.0:
+            return d
+        if self._mode == "flush":
+            return 0.0 if abs(d) < FLOAT_NORMAL else d
+        sign = {"up": 1.0, "down": -1.0}.get(self._mode) or float(self._rng.choice((-1, 1)))
+        moved = d * (1.0 + sign * self._rel)
+        return float(np.clip(moved, 0.0, 1.0)) if 0.0 <= d <= 1.0 else moved
+
+    def _degree(self, node: ir.Antecedent, block: ir.RuleBlock, r: Any) -> float:
+        return self._nudge(super()._degree(node, block, r))
+
+    def _trigger(self, rule: ir.Rule, degree: float, block: ir.RuleBlock, r: Any) -> None:
+        super()._trigger(rule, self._nudge(degree), block, r)
+
+    def _on_grid(self, term: ir.Term, x: np.ndarray, r: Any) -> np.ndarray:
+        # the grid memberships too: near-ties between them decide the maxima methods
+        mu = np.asarray(super()._on_grid(term, x, r), dtype=float)
+        return np.vectorize(self._nudge, otypes=[float])(mu) if mu.size else mu
+
+
+def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
+                       draws: int = 4) -> np.ndarray:
+    """``(N, n_outputs)``: the largest change of each output of the reference evaluation of
+    rows ``X`` when every degree moves by ``rel`` (all up, all down, and ``draws`` random sign
+    patterns) or those below binary32's normal range become 0, as a fraction of the larger of
+    the output's range and its value; ``inf`` where a number becomes NaN or back. Large where
+    the row is near a jump or a singular slope of the output in the degrees (the outputs
+    :func:`float_ill_conditioned` names), ~``rel`` times a modest factor elsewhere."""
+    X = np.asarray(X, dtype=float)
+    base = ReferenceEvaluator(system).evaluate(X)
+    width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])
+    modes = [("up", 0), ("down", 0), ("flush", 0)] + [("random", k) for k in range(draws)]
+    worst = np.zeros_like(base)
+    with np.errstate(invalid="ignore", over="ignore"):
+        scale = np.maximum(width, np.abs(base))
+        for mode, seed in modes:
+            y = _Nudged(system, rel, mode, seed).evaluate(X)
+            d = np.where(y == base, 0.0, np.abs(y - base) / scale)
+            d = np.where(np.isnan(y) != np.isnan(base), np.inf,
+                         np.where(np.isnan(y) & np.isnan(base), 0.0, d))
+            worst = np.maximum(worst, np.nan_to_num(d, nan=np.inf))
+    return worst

@@ -197,6 +197,11 @@ class ReferenceEvaluator:
         right = self._degree(node.right, block, r)
         return _num(f(left, right))
 
+    def _on_grid(self, term: ir.Term, x: np.ndarray, r: _Row) -> np.ndarray:
+        """An output term's membership on the integration grid (a seam for
+        :mod:`.conditioning`'s perturbation probe)."""
+        return term_membership(term, x, r.inputs, r.values)
+
     def _grouped(self, out: ir.OutputVariable, r: _Row) -> dict[str, float]:
         """Activation degree per term name, joined with the aggregation (fuzzylite's
         ``Aggregated.grouped_terms``), in order of first activation."""
@@ -234,8 +239,7 @@ class ReferenceEvaluator:
             for a in acts:
                 if a.implication is None:
                     raise FzError(f"a rule block implying '{o.name}' has no implication", o.span)
-                mu = term_membership(a.term, x, r.inputs, r.values)
-                y = agg(y, TNORMS[a.implication](a.degree, mu))
+                y = agg(y, TNORMS[a.implication](a.degree, self._on_grid(a.term, x, r)))
             value = _num(dz.integral(dfz.kind, dfz.grid)(x, y[None, :]))
         else:
             groups = self._grouped(o, r)

@@ -1,12 +1,14 @@
 """semantics.conditioning: the outputs float cannot hold to 1e-5 of the range by construction
-(the float C header lists them; the strict fuzzer exempts exactly them)."""
+(the float C header lists them; the strict fuzzer exempts them only on the rows where
+degree_sensitivity finds the row near their jump or singular slope)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import fuzzydsl
-from fuzzydsl.semantics.conditioning import float_ill_conditioned
+from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
 
 BASE = """
 system s {
@@ -53,6 +55,7 @@ def test_continuous_system_has_no_exception() -> None:
     ({"or": "nilpotent_maximum"}, "disjunction nilpotent_maximum"),
     ({"act": "highest"}, "activation highest"),
     ({"act": "threshold(>=, 0.3)"}, "activation threshold"),
+    ({"act": "first(1, 0.3)"}, "activation first"),
     ({"dfz": "largest_of_maximum"}, "largest_of_maximum"),
     ({"imp": "implication nilpotent_minimum"}, "implication nilpotent_minimum"),
     ({"agg": "aggregate drastic_sum"}, "aggregation drastic_sum"),
@@ -68,3 +71,20 @@ def test_well_conditioned_inverse_is_not_excepted() -> None:
     # a ramp's inverse is linear in the degree: float holds it
     assert ill(dfz="weighted_average", term="ramp(0, 1)", q="ramp(1, 0)",
                **WEIGHTED) == {}
+
+
+def sensitivity(rows: list[list[float]], **changes: str) -> np.ndarray:
+    return degree_sensitivity(fuzzydsl.parse(BASE % {**SMOOTH, **changes}), np.array(rows))
+
+
+def test_sensitivity_small_away_from_jumps() -> None:
+    # a continuous system: degrees moved by 2^-20 relative move y by about as much
+    got = sensitivity([[1.0, 3.0], [5.0, 2.0], [7.0, 0.5]])
+    assert got.shape == (3, 1) and np.all(got < 1e-5)
+
+
+def test_sensitivity_large_at_a_jump_small_beside_it() -> None:
+    # drastic product of a is lo (0.5 at a = 1) and b is lo: 1 at b = 0 exactly, so the
+    # first rule fires only there and a degree nudged below 1 switches it off
+    got = sensitivity([[1.0, 0.0], [1.0, 3.0]], join="and")
+    assert got[0, 0] > 1e-2 and got[1, 0] < 1e-5

@@ -4,8 +4,10 @@ NumPy's on rows with NaN, +-inf, huge and subnormal inputs: double within 1e-12 
 range; float equals NumPy on the binary32-rounded system within 1e-5 (of the larger of the
 range and the value), except where the float header states why not: degrees below binary32's
 normal range (per row), and the outputs semantics.conditioning names (discontinuous or
-ill-conditioned in the degrees; named in the failure text and the header). Systems are drawn
-in batches that share one compiler run."""
+ill-conditioned in the degrees; named in the failure text and the header) on the rows where
+they are near the jump or singular slope (the double reference moves by more than the
+tolerance when the degrees move by a few binary32 units); on their other rows those outputs
+are held to 1e-5 too. Systems are drawn in batches that share one compiler run."""
 
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.semantics.conditioning import float_ill_conditioned
+from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
 from fuzzydsl.semantics.reference import ReferenceEvaluator
 from fuzzydsl.testing import systems
 
@@ -87,6 +89,16 @@ def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
         len(X), len(names))
 
 
+def near_jump(system: ir.System, X: np.ndarray) -> np.ndarray:
+    """``(N, n_outputs)``: the outputs the float header names (semantics.conditioning) on the
+    rows where moving the degrees by a few binary32 units moves them by more than FLOAT_TOL."""
+    ill = float_ill_conditioned(system)
+    named = np.array([o.name in ill for o in system.outputs], dtype=bool)
+    if not named.any():
+        return np.zeros((len(X), len(named)), dtype=bool)
+    return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
+
+
 def _flags(real: str) -> tuple[str, ...]:
     return STRICT + (("-Wdouble-promotion",) if real == "float" else ())
 
@@ -121,9 +133,9 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
                         [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
                 err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
                 err = np.where(float_exempt(s, X), 0.0, err)
-                # outputs float cannot hold by construction (the header lists them, why)
-                ill = float_ill_conditioned(s)
-                err = np.where(np.array([o.name in ill for o in s.outputs])[None, :], 0.0, err)
+                # outputs float cannot hold by construction (the header lists them, why), on
+                # the rows near their jump or singular slope only: elsewhere held to tol
+                err = np.where(near_jump(ref, X), 0.0, err)
             if not np.all(err <= tol):
                 i, j = np.unravel_index(int(np.argmax(err)), err.shape)
                 exempt = (f"; exempt outputs: {float_ill_conditioned(s)}" if real == "float"
