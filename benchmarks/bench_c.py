@@ -54,7 +54,10 @@ int main(void) {
     STATE_DECL
     for (r = 0; r < REPS; ++r) {
         double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_THREAD_CPUTIME_ID);
-        for (k = 0; k < inner; ++k) for (i = 0; i < ROWS; ++i) { CALL; sink += (double)out[0]; }
+        /* every output goes into the sink: with out[0] alone an inlined PREFIX_eval loses the
+           other outputs' code as dead (the 201-point controller timed one output of ten) */
+        for (k = 0; k < inner; ++k) for (i = 0; i < ROWS; ++i) {
+            int j; CALL; for (j = 0; j < NOUT; ++j) sink += (double)out[j]; }
         wall[r] = (now(CLOCK_MONOTONIC) - w0) / (inner * (double)ROWS) * 1e9;
         cpu[r] = (now(CLOCK_THREAD_CPUTIME_ID) - c0) / (inner * (double)ROWS) * 1e9;
     }
