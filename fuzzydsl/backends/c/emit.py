@@ -480,7 +480,8 @@ def _c_comment(text: str) -> str:
 
 #: helpers that call each libm function (the generated body calls them through these)
 _LIBM_HELPERS: dict[str, tuple[str, ...]] = {
-    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "spike"),
+    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "sigmoid_difference",
+            "spike"),
     "sqrt": ("semi_ellipse", "arc", "qroots"),
     "cos": ("cosine",),
     "pow": ("bell",),
