@@ -230,6 +230,14 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
             runs = [r for r in runs if r[2]]
 
     R, L = em.R, em.L
+    # a term that is 0 on every grid point is in no run: its triggered degrees and flags are
+    # set and never read (-Wunused-but-set-variable); say so, as the counted activations do
+    unread = set(terms) - {name for _, _, active in runs for name, _ in active}
+    for sl in o.slots:
+        if sl.term.name in unread:
+            for ref in (sl.degree, sl.flag):
+                if ref is not None and ref.isidentifier():
+                    em.emit(f"(void){ref};")
     # tables: only the span of indices some run reads
     tables: dict[str, tuple[str, int]] = {}
     for name, vals in table_values.items():
@@ -247,6 +255,8 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
     joined: dict[str, str] = {}
     if fast and all(s.implication == "minimum" for s in o.slots):
         for name in terms:
+            if name in unread:
+                continue
             mine = [s for s in o.slots if s.term.name == name]
             if len(mine) < 2:
                 continue
