@@ -1,13 +1,14 @@
 """The cross-backend fuzzer for the C backend: every random system compiles under the strict
 flags (gcc and clang, double and float; the native evaluator too), and its values equal
 NumPy's on rows with NaN, +-inf, huge and subnormal inputs: double within 1e-12 of the output
-range; float equals NumPy on the binary32-rounded system within 1e-5 (of the larger of the
-range and the value), except where the float header states why not: degrees below binary32's
-normal range (per row), and the outputs semantics.conditioning names (discontinuous or
-ill-conditioned in the degrees; named in the failure text and the header) on the rows where
-they are near the jump or singular slope (the double reference moves by more than the
-tolerance when the degrees move by a few binary32 units); on their other rows those outputs
-are held to 1e-5 too. Systems are drawn in batches that share one compiler run."""
+range (or of the value, where that is larger: linear terms at huge inputs); float equals
+NumPy on the binary32-rounded system within 1e-5 (of the larger of the range and the value),
+except where the float header states why not: degrees below binary32's normal range (per
+row), and the outputs semantics.conditioning names (discontinuous or ill-conditioned in the
+degrees; named in the failure text and the header) on the rows where they are near the jump
+or singular slope (the double reference moves by more than the tolerance when the degrees
+move by a few binary32 units); on their other rows those outputs are held to 1e-5 too.
+Systems are drawn in batches that share one compiler run."""
 
 from __future__ import annotations
 
@@ -124,14 +125,16 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
             want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
             got = ev.evaluate(X)
             err = scaled_error(s, want, got, relative_to_value=False)
+            # relative to the larger of the range and the value itself: Takagi-Sugeno
+            # outputs far beyond their range (a linear term at an input of 1e30) carry the
+            # type's rounding of the value, which no evaluation order avoids (one ulp of
+            # 1.8e30 in double is 4e12 of a range of 70)
+            with np.errstate(invalid="ignore"):
+                big = np.maximum(1.0, np.abs(want) / np.array(
+                    [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
+            err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
             if real == "float":
-                # relative to the larger of the range and the value itself (Takagi-Sugeno
-                # outputs far beyond their range carry binary32's error of the value), and
                 # not where the header's stated exception applies
-                with np.errstate(invalid="ignore"):
-                    big = np.maximum(1.0, np.abs(want) / np.array(
-                        [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
-                err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
                 err = np.where(float_exempt(s, X), 0.0, err)
                 # outputs float cannot hold by construction (the header lists them, why), on
                 # the rows near their jump or singular slope only: elsewhere held to tol
