@@ -107,19 +107,20 @@ class _Nudged(ReferenceEvaluator):
     """The reference evaluator with every antecedent degree (memberships, hedged, normed),
     every activation degree and every output membership on the integration grid multiplied
     by ``1 + rel * sign``, signs per ``mode``: all up, all down, or drawn per degree; degrees
-    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees below binary32's
-    normal range become 0 instead (a jump at 0)."""
+    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees below ``tiny``
+    (binary32's normal range by default) become 0 instead (a jump at 0)."""
 
-    def __init__(self, system: ir.System, rel: float, mode: str, seed: int = 0) -> None:
+    def __init__(self, system: ir.System, rel: float, mode: str, seed: int = 0,
+                 tiny: float = FLOAT_NORMAL) -> None:
         super().__init__(system)
-        self._rel, self._mode = rel, mode
+        self._rel, self._mode, self._tiny = rel, mode, tiny
         self._rng = np.random.default_rng(seed)
 
     def _nudge(self, d: float) -> float:
         if not np.isfinite(d) or d == 0.0:
             return d
         if self._mode == "flush":
-            return 0.0 if abs(d) < FLOAT_NORMAL else d
+            return 0.0 if abs(d) < self._tiny else d
         sign = {"up": 1.0, "down": -1.0}.get(self._mode) or float(self._rng.choice((-1, 1)))
         moved = d * (1.0 + sign * self._rel)
         return float(np.clip(moved, 0.0, 1.0)) if 0.0 <= d <= 1.0 else moved
@@ -137,13 +138,16 @@ class _Nudged(ReferenceEvaluator):
 
 
 def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
-                       draws: int = 4) -> np.ndarray:
+                       draws: int = 4, tiny: float = FLOAT_NORMAL) -> np.ndarray:
     """``(N, n_outputs)``: the largest change of each output of the reference evaluation of
     rows ``X`` when every degree moves by ``rel`` (all up, all down, and ``draws`` random sign
-    patterns) or those below binary32's normal range become 0, as a fraction of the larger of
+    patterns) or those below ``tiny`` become 0, as a fraction of the larger of
     the output's range and its value; ``inf`` where a number becomes NaN or back. Large where
     the row is near a jump or a singular slope of the output in the degrees (the outputs
-    :func:`float_ill_conditioned` names), ~``rel`` times a modest factor elsewhere."""
+    :func:`float_ill_conditioned` names), ~``rel`` times a modest factor elsewhere. With
+    ``rel`` ~ 2^-44 and ``tiny`` double's smallest normal number it finds the rows where even
+    double's last bits decide (two libm ``exp`` one ulp apart, ``(1 + x) - x`` next to 1 under
+    a drastic norm)."""
     X = np.asarray(X, dtype=float)
     base = ReferenceEvaluator(system).evaluate(X)
     width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])
@@ -152,7 +156,7 @@ def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
     with np.errstate(invalid="ignore", over="ignore"):
         scale = np.maximum(width, np.abs(base))
         for mode, seed in modes:
-            y = _Nudged(system, rel, mode, seed).evaluate(X)
+            y = _Nudged(system, rel, mode, seed, tiny).evaluate(X)
             d = np.where(y == base, 0.0, np.abs(y - base) / scale)
             d = np.where(np.isnan(y) != np.isnan(base), np.inf,
                          np.where(np.isnan(y) & np.isnan(base), 0.0, d))

@@ -88,3 +88,12 @@ def test_sensitivity_large_at_a_jump_small_beside_it() -> None:
     # first rule fires only there and a degree nudged below 1 switches it off
     got = sensitivity([[1.0, 0.0], [1.0, 3.0]], join="and")
     assert got[0, 0] > 1e-2 and got[1, 0] < 1e-5
+
+
+def test_double_probe_finds_the_same_jump() -> None:
+    # double's probe (a few hundred ulps, flush below double's normal range) still sees the
+    # degree at exactly 1, and nothing beside it
+    s = fuzzydsl.parse(BASE % {**SMOOTH, "join": "and"})
+    got = degree_sensitivity(s, np.array([[1.0, 0.0], [1.0, 3.0]]), rel=2.0 ** -44,
+                             tiny=float(np.finfo(np.float64).tiny))
+    assert got[0, 0] > 1e-2 and got[1, 0] < 1e-12

@@ -7,7 +7,8 @@ except where the float header states why not: degrees below binary32's normal ra
 row), and the outputs semantics.conditioning names (discontinuous or ill-conditioned in the
 degrees; named in the failure text and the header) on the rows where they are near the jump
 or singular slope (the double reference moves by more than the tolerance when the degrees
-move by a few binary32 units); on their other rows those outputs are held to 1e-5 too.
+move by a few binary32 units); on their other rows those outputs are held to 1e-5 too. In
+double the same outputs are exempt only on rows within ~256 ulps of a jump.
 Systems are drawn in batches that share one compiler run."""
 
 from __future__ import annotations
@@ -90,14 +91,23 @@ def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
         len(X), len(names))
 
 
-def near_jump(system: ir.System, X: np.ndarray) -> np.ndarray:
-    """``(N, n_outputs)``: the outputs the float header names (semantics.conditioning) on the
-    rows where moving the degrees by a few binary32 units moves them by more than FLOAT_TOL."""
+#: double's probe: degrees moved by 2^-44 (~256 ulps: libm's exp against NumPy's differ by
+#: an ulp or two, hedges and norms amplify that a little), flushed below double's normal range
+DOUBLE_PROBE = {"rel": 2.0 ** -44, "tiny": float(np.finfo(np.float64).tiny)}
+
+
+def near_jump(system: ir.System, X: np.ndarray, real: str = "float") -> np.ndarray:
+    """``(N, n_outputs)``: the outputs semantics.conditioning names (the float header lists
+    them) on the rows where moving the degrees by a few units of ``real``'s last place moves
+    them by more than its tolerance. In double that is a row within ulps of a jump (a drastic
+    norm of ``(1 + x) - x``, where C's and NumPy's ``exp`` differ in the last bit)."""
     ill = float_ill_conditioned(system)
     named = np.array([o.name in ill for o in system.outputs], dtype=bool)
     if not named.any():
         return np.zeros((len(X), len(named)), dtype=bool)
-    return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
+    if real == "float":
+        return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
+    return named[None, :] & (degree_sensitivity(system, X, **DOUBLE_PROBE) > DOUBLE_TOL)
 
 
 def _flags(real: str) -> tuple[str, ...]:
@@ -133,6 +143,9 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
                 big = np.maximum(1.0, np.abs(want) / np.array(
                     [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
             err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
+            if real == "double":
+                # a discontinuous output at a row within ulps of its jump
+                err = np.where(near_jump(s, X, "double"), 0.0, err)
             if real == "float":
                 # not where the header's stated exception applies
                 err = np.where(float_exempt(s, X), 0.0, err)
