@@ -90,3 +90,39 @@ def test_output_term_outside_its_range_builds_strict(dfz: str, act: str, imp: st
     want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
     got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
     assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+
+
+#: a semi-ellipse 1.5e-4 inside its end (r = 0.21): r^2 - (x - c)^2 cancelled in binary32 to
+#: an error of 1.9e-5 of the range after a hedge and a weighted sum; (x - s)(e - x) does not
+SEMI_ELLIPSE_END = """
+system s {
+  kind takagi_sugeno
+  input bg [-100, -99.5] {
+    term vud = semi_ellipse(-100.06201123951159, -99.6374998)
+  }
+  output i [-71.2, -45.9] {
+    defuzzify weighted_sum weighting takagi_sugeno
+    term c = constant(-50)
+  }
+  rules {
+    if bg is extremely vud then i is c with 0.6774033369633355
+  }
+}
+"""
+
+
+def test_semi_ellipse_near_its_end_in_float(tmp_path) -> None:
+    s = fuzzydsl.parse(SEMI_ELLIPSE_END)
+    X = np.array([[-99.63764953613281], [-99.6375], [-99.64], [-100.0], [-99.85]])
+    X = X.astype(np.float32).astype(float)
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    width = 71.2 - 45.9
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    ok = np.isnan(want) | (np.abs(got - want) <= 1e-5 * width)
+    assert np.all(ok), (got, want)
+    ccs = [cc for cc in ("gcc", "clang") if tool(cc)]
+    for cc in ccs:
+        proc = compile_headers([("fz_", render_header(s, real="float", prefix="fz"))],
+                               (*STRICT, "-Wdouble-promotion"), tmp_path, cc=cc)
+        assert proc.returncode == 0, proc.stderr[:2000]
