@@ -18,6 +18,8 @@ from fuzzydsl.robot.schema import build, read_robot_yaml
 
 _POS: dict[str, Any] = {"gt": 0.0}
 _NONNEG: dict[str, Any] = {"ge": 0.0}
+#: values of ``rod.tendon_termination``
+TERMINATIONS = ("continuous", "rod_jump")
 
 
 @dataclass(frozen=True)
@@ -100,11 +102,22 @@ class RodConfig:
     tendons: tuple[TendonConfig, ...] = ()
     #: RK4 steps between two disks (accuracy vs speed; 2 keeps the tip within ~1e-3 mm).
     steps_per_disk: int = field(default=2, metadata={"ge": 1, "le": 50})
+    #: Where tendons end at a section's end while others run on: ``continuous`` (default) —
+    #: rod and tendons form one body whose internal wrench is continuous, so the tendons
+    #: that pass load the rod where their path kinks (the rod's strains jump there);
+    #: ``rod_jump`` — the rod's wrench jumps by the ending tendons' force only and the
+    #: passing tendons' kink is not applied, as in Rucker & Webster's boundary conditions
+    #: and TDCR-Modeling's "CR" model (its reference answers). Both agree within ~1e-5 mm
+    #: without torsion or shear; on twisted shapes of tdcr_demo they differ by up to ~1 mm.
+    tendon_termination: str = "continuous"
 
     def _checks(self) -> list[tuple[str, str]]:
         out: list[tuple[str, str]] = []
         if not self.sections:
             out.append(("sections", "must list at least one section"))
+        if self.tendon_termination not in TERMINATIONS:
+            out.append(("tendon_termination", f"must be one of {', '.join(TERMINATIONS)}, "
+                                              f"got '{self.tendon_termination}'"))
         for i, t in enumerate(self.tendons):
             if t.radius_mm >= self.disk_radius_mm:
                 out.append((f"tendons.{i}.radius_mm",

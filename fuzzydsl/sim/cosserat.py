@@ -13,7 +13,7 @@ mm / N / N mm / kg; gravity in m/s^2 (then a mass in kg weighs ``m g`` N).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -38,7 +38,14 @@ SLACK_TOL_N = 1e-3
 #: the new ones in adaptive steps (doubled after a success, halved after a failure), down to
 #: this fraction of the way and at most CONTINUATION_TRIES solves.
 CONTINUATION_MIN_STEP = 1.0 / 256.0
-CONTINUATION_TRIES = 60
+CONTINUATION_TRIES = 400
+#: Branch following: a solve is accepted only if no section-end frame turned by more than
+#: this from the previous solution (or the straight rod); otherwise the loads are walked to
+#: in smaller steps. A large rod under large loads has several equilibria (e.g. cr3 bent
+#: *against* a sideways tip load, an unstable one); Newton from far away lands on any of them,
+#: small steps from the unloaded rod follow the one that quasi-static loading reaches. Only at
+#: the smallest step is a larger turn accepted: a snap-through past a fold, as the real rod.
+MAX_TURN_RAD = 0.2
 
 
 @dataclass(frozen=True)
@@ -58,6 +65,15 @@ class RodModel:
     tendon_end_section: NDArray[np.intp]  # (nt,)
     section_lengths: Array      # (n_sections,)
     tendon_names: tuple[str, ...]
+    #: ``rod.tendon_termination: rod_jump``: (S+1,) index of the rod-jump termination at each
+    #: node (-1: none) and the nodes themselves (empty for the continuous default)
+    jump_at: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    jump_nodes: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+
+    @property
+    def n_jumps(self) -> int:
+        """Number of rod-jump terminations (each adds 3 shooting unknowns)."""
+        return int(self.jump_nodes.size)
 
     @property
     def n_tendons(self) -> int:
@@ -157,10 +173,17 @@ def rod_model(robot: RodRobotConfig | Any, beta: ArrayLike | None = None) -> Rod
     act = (sec_arr[:, None] <= end[None, :]).astype(float)
     s_nodes = np.concatenate([[0.0], np.cumsum(h_arr)])
     n_steps = h_arr.size
+    jump_at = np.full(n_steps + 1, -1, dtype=np.int64)
+    jumps = []
+    if rod.tendon_termination == "rod_jump":
+        for si, node in enumerate(sec_end[:-1]):
+            if (end == si).any() and (end > si).any():   # tendons end here, others pass
+                jump_at[node] = len(jumps)
+                jumps.append(node)
     return RodModel(h_arr, np.tile(kse_row, (n_steps, 1)), np.tile(kbt_row, (n_steps, 1)),
                     np.full(n_steps, mpl), np.array(node_mass), act, r, s_nodes,
                     np.array(disk_nodes, dtype=np.intp), np.array(sec_end, dtype=np.intp),
-                    end, np.array(lengths), names)
+                    end, np.array(lengths), names, jump_at, np.array(jumps, dtype=np.int64))
 
 
 @dataclass(frozen=True)
@@ -208,17 +231,26 @@ class RodSolver:
         ei = float(model.kbt[:, :2].max())
         self._mscale = ei / model.length
         self._tol_m = MOMENT_TOL * self._mscale
+        nj3 = 3 * model.n_jumps
+        # rod-jump force unknowns: a force that moves the tip's moment by the moment tolerance
+        fscale, ftol = 1e-2 * self._mscale / model.length, self._tol_m / model.length
         self._scale_tol = {
-            d: (np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx - 3)]),
-                np.concatenate([np.full(3, self._tol_m), np.full(nx - 3, STRETCH_TOL_MM)]))
-            for d, nx in ((False, 3), (True, 3 + nt))}
+            d: (np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx), np.full(nj3, fscale)]),
+                np.concatenate([np.full(3, self._tol_m), np.full(nx, STRETCH_TOL_MM),
+                                np.full(nj3, ftol)]))
+            for d, nx in ((False, 0), (True, nt))}
+
+    def _nx(self, disp: bool) -> int:
+        return 3 + (self.model.n_tendons if disp else 0) + 3 * self.model.n_jumps
 
     def reset(self) -> None:
         """Forget the warm start."""
-        nt = self.model.n_tendons
-        self._x = {False: np.zeros(3), True: np.zeros(3 + nt)}
-        self._jac = {False: np.eye(3), True: np.eye(3 + nt)}
+        self._x = {d: np.zeros(self._nx(d)) for d in (False, True)}
+        self._jac = {d: np.eye(self._nx(d)) for d in (False, True)}
         self._jac_ok = {False: False, True: False}
+        # section-end frames of the last accepted solution (the straight rod after a reset)
+        straight = np.tile(np.eye(3), (self.model.section_end_nodes.size, 1, 1))
+        self._frames = {False: straight, True: straight.copy()}
         self._vu = {False: _straight_vu(), True: _straight_vu()}
         self._last: dict[bool, tuple[Array, ...]] = {}
         self._x_older: dict[bool, Array] = {}
@@ -260,7 +292,7 @@ class RodSolver:
         x = self._x[True]
         self._pretension_stretch = pre / k
         if not self._jac_ok[True]:
-            x[3:] = pre
+            x[3:3 + nt] = pre
         return self._solve(True, np.zeros(nt), tip_force, tip_moment, gravity,
                            self._friction(friction, sliding, routing_wrap_rad),
                            pre / k - y, self.model.tendon_lengths0, k)
@@ -291,35 +323,45 @@ class RodSolver:
                  np.asarray(tip_moment, dtype=float).reshape(3),
                  np.asarray(gravity, dtype=float).reshape(3), musig, route,
                  np.asarray(stretch0, dtype=float).copy())
-        status, evals, res = self._attempt(disp, loads, ell0, k)
+        prev = self._last.get(disp)
+        status, evals, res = 1, 0, float("inf")
+        if prev is not None:   # warm: straight to the new loads
+            status, evals, res = self._attempt(disp, loads, ell0, k, True)
         if status != 0:
-            # continuation: walk from the last solved loads to the new ones in smaller steps
-            prev = self._last.get(disp)
-            if prev is None:  # from the unloaded straight rod (cables at their pretension)
+            # continuation: walk from the last solved loads (cold: from the unloaded straight
+            # rod, cables at their pretension) to the new ones, steps doubled after a
+            # success and halved after a failure or a jump to another branch
+            dlam = 0.5
+            if prev is None:
                 s0 = self._pretension_stretch if disp else loads[6]
                 prev = (np.zeros(nt), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(nt),
                         np.ones(nt), np.asarray(s0, dtype=float).copy())
                 self.reset()
-            # adaptive steps: double after a success, halve after a failure
-            lam, dlam, tries = 0.0, 0.5, 0
-            while lam < 1.0 and dlam >= CONTINUATION_MIN_STEP and tries < CONTINUATION_TRIES:
+                dlam = 1.0
+            lam, tries = 0.0, 0
+            while lam < 1.0 and tries < CONTINUATION_TRIES:
                 tries += 1
                 target = min(1.0, lam + dlam)
                 mid = tuple(a + target * (b - a) for a, b in zip(prev, loads, strict=True))
-                status, e2, res = self._attempt(disp, mid, ell0, k)
+                status, e2, res = self._attempt(disp, mid, ell0, k,
+                                                dlam > CONTINUATION_MIN_STEP)
                 evals += e2
                 if status == 0:
                     lam = target
-                    dlam *= 2.0
+                    dlam = min(2.0 * dlam, 1.0)
+                elif dlam <= CONTINUATION_MIN_STEP:
+                    break
                 else:
                     dlam *= 0.5
             if lam < 1.0 and status == 0:
                 status = 1   # stopped part-way: the loads asked for were not reached
+            status = min(status, 2)
         rec = self._rec
         dim = 15 + nt
         x = self._x[disp]
         if disp:  # slack cables (solved to within the tolerance of zero) carry exactly 0
-            tensions = np.where(x[3:] > SLACK_TOL_N, x[3:], 0.0)
+            xt = x[3:3 + nt]
+            tensions = np.where(xt > SLACK_TOL_N, xt, 0.0)
         else:
             tensions = loads[0].copy()
         psi = rec[:, dim + 6].copy()
@@ -333,7 +375,9 @@ class RodSolver:
             float(res), psi, rod_t)
 
     def _attempt(self, disp: bool, loads: tuple[Array, ...], ell0: Array,
-                 k: Array) -> tuple[int, int, float]:
+                 k: Array, check_turn: bool) -> tuple[int, int, float]:
+        """One solve from the warm start; status 3 when it converged but turned a section
+        end by more than :data:`MAX_TURN_RAD` (with ``check_turn``): not accepted."""
         m = self.model
         tau, ftip, ltip, gvec, musig, route, stretch0 = loads
         w = m.mass_per_length[:, None] * gvec[None, :]
@@ -347,8 +391,14 @@ class RodSolver:
         status, evals, res = ker.solve_one(
             x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, musig,
             route, m.act, m.r, k, stretch0, np.asarray(ell0, dtype=float), scale, tol, MAX_ITER, vu,
-            self._rec, self.consistent)
+            self._rec, self.consistent, m.jump_at, m.jump_nodes)
+        frames = self._rec[m.section_end_nodes, 3:12].reshape(-1, 3, 3)
+        if status == 0 and check_turn:
+            cos = (np.einsum("kij,kij->k", frames, self._frames[disp]) - 1.0) / 2.0
+            if np.any(cos < np.cos(MAX_TURN_RAD)) or not np.isfinite(cos).all():
+                status = 3
         if status == 0:
+            self._frames[disp] = frames.copy()
             self._jac_ok[disp] = True
             self._last[disp] = loads
             self._x_older[disp] = x_prev

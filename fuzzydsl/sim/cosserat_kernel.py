@@ -227,7 +227,7 @@ def _deriv(y: np.ndarray, n: np.ndarray, kse: np.ndarray, kbt: np.ndarray, tau: 
 def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
               nstart: np.ndarray, w: np.ndarray, tau0: np.ndarray, musig: np.ndarray,
               act: np.ndarray, r: np.ndarray, vu: np.ndarray, rec: np.ndarray,
-              record: bool) -> bool:
+              record: bool, jump_at: np.ndarray, dn_out: np.ndarray) -> bool:
     """RK4 from the base (p = 0, R = I, m = ``m0``) over the steps ``h``. ``tau0`` ``(nt)``
     the tensions entering the rod at its base; along the rod tendon ``i`` carries
     ``tau0_i exp(-musig_i psi(s))`` (capstan friction, ``musig = mu sigma``), ``psi`` the
@@ -237,7 +237,9 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
     force per length. ``vu`` (6) is the strain guess in and the tip strains out. ``rec``
     ``(S+1, 15+nt+7)`` receives the state ``[p, R, m, ell]``, the strains and ``psi`` at each
     node; with ``record`` the strains are re-solved at the node itself (else they are the
-    last RK stage's, within O(h) of it)."""
+    last RK stage's, within O(h) of it). ``jump_at`` ``(S+1,)``: at a node with
+    ``jump_at >= 0`` the rod-jump termination (:func:`_rod_jump`) applies, its force jump goes
+    to ``dn_out[jump_at]`` and ``rec`` keeps the proximal side's moment and strains."""
     ns = h.shape[0]
     nt = r.shape[0]
     dim = 16 + nt
@@ -281,16 +283,82 @@ def integrate(m0: np.ndarray, h: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
             return False
         y += hj / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         # strains consistent with the node's state (the last stage's are at y + h k3)
-        if record:
+        kj = jump_at[j + 1]
+        if record or kj >= 0:
             _tensions(tau0, musig, y[e], aj, tj)
             if not _deriv(y, n, kse[j], kbt[j], tj, aj, r, vu, yt):
                 return False
         rec[j + 1, :e] = y[:e]
         rec[j + 1, e:e + 6] = vu
         rec[j + 1, e + 6] = y[e]
+        if kj >= 0:
+            _rod_jump(y, vu, kse[j], kbt[j], tj, aj, act[j + 1], r, dn_out[kj])
     if not np.all(np.isfinite(y)):
         return False
     return True
+
+
+@njit(cache=True, error_model="numpy")
+def _rod_jump(y: np.ndarray, vu: np.ndarray, kse: np.ndarray, kbt: np.ndarray,
+              tau: np.ndarray, act: np.ndarray, act_next: np.ndarray, r: np.ndarray,
+              dn: np.ndarray) -> None:
+    """The termination of Rucker & Webster / TDCR-Modeling's CR model at a node where some
+    tendons end and others pass: the *rod's* strains jump by the ending tendons' point wrench
+    alone (``v+ = v + Kse^-1 sum tau t``, ``u+ = u + Kbt^-1 sum tau r x t``, body frame),
+    which leaves the passing tendons with a kink whose force that model does not apply to the
+    rod. In our total-wrench state that is a jump of ``n`` and ``m`` by the passing tendons'
+    ``sum tau (t+ - t-)`` (and its moment): ``m`` (in ``y``) and the strains ``vu`` are
+    updated in place, the force jump (base frame) goes to ``dn`` (a shooting unknown, the
+    closed-form ``n`` cannot know it). ``vu`` holds the node's proximal strains on entry."""
+    nt = tau.shape[0]
+    fv = np.zeros(3)
+    fu = np.zeros(3)
+    for i in range(nt):
+        if act[i] != 0.0 and act_next[i] == 0.0 and tau[i] != 0.0:
+            q0 = vu[0] + vu[4] * r[i, 2] - vu[5] * r[i, 1]
+            q1 = vu[1] + vu[5] * r[i, 0] - vu[3] * r[i, 2]
+            q2 = vu[2] + vu[3] * r[i, 1] - vu[4] * r[i, 0]
+            c = tau[i] / np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+            fv[0] += c * q0
+            fv[1] += c * q1
+            fv[2] += c * q2
+            fu[0] += c * (r[i, 1] * q2 - r[i, 2] * q1)
+            fu[1] += c * (r[i, 2] * q0 - r[i, 0] * q2)
+            fu[2] += c * (r[i, 0] * q1 - r[i, 1] * q0)
+    new = np.empty(6)
+    for k in range(3):
+        new[k] = vu[k] + fv[k] / kse[k]
+        new[3 + k] = vu[3 + k] + fu[k] / kbt[k]
+    dnb = np.zeros(3)
+    dmb = np.zeros(3)
+    for i in range(nt):
+        if act_next[i] != 0.0 and tau[i] != 0.0:
+            dt = np.empty(3)
+            for side in range(2):
+                w = vu if side == 0 else new
+                q0 = w[0] + w[4] * r[i, 2] - w[5] * r[i, 1]
+                q1 = w[1] + w[5] * r[i, 0] - w[3] * r[i, 2]
+                q2 = w[2] + w[3] * r[i, 1] - w[4] * r[i, 0]
+                nq = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+                sg = -1.0 if side == 0 else 1.0
+                if side == 0:
+                    dt[0] = sg * q0 / nq
+                    dt[1] = sg * q1 / nq
+                    dt[2] = sg * q2 / nq
+                else:
+                    dt[0] += q0 / nq
+                    dt[1] += q1 / nq
+                    dt[2] += q2 / nq
+            for k in range(3):
+                dnb[k] += tau[i] * dt[k]
+            dmb[0] += tau[i] * (r[i, 1] * dt[2] - r[i, 2] * dt[1])
+            dmb[1] += tau[i] * (r[i, 2] * dt[0] - r[i, 0] * dt[2])
+            dmb[2] += tau[i] * (r[i, 0] * dt[1] - r[i, 1] * dt[0])
+    for c in range(3):  # to the base frame (R stored by rows)
+        row = 3 + 3 * c
+        dn[c] = y[row] * dnb[0] + y[row + 1] * dnb[1] + y[row + 2] * dnb[2]
+        y[12 + c] += y[row] * dmb[0] + y[row + 1] * dmb[1] + y[row + 2] * dmb[2]
+    vu[:] = new
 
 
 @njit(cache=True, error_model="numpy")
@@ -335,16 +403,32 @@ def _residual(x: np.ndarray, mode_disp: bool, h: np.ndarray, kse: np.ndarray,
               musig: np.ndarray, route: np.ndarray, act: np.ndarray, r: np.ndarray,
               ltip: np.ndarray,
               k: np.ndarray, stretch0: np.ndarray, ell0: np.ndarray, vu: np.ndarray,
-              rec: np.ndarray, record: bool, out: np.ndarray) -> bool:
+              rec: np.ndarray, record: bool, out: np.ndarray, jump_at: np.ndarray,
+              jump_nodes: np.ndarray) -> bool:
     """Boundary residual of the unknowns ``x`` (see the module docstring)."""
     nt = r.shape[0]
     tm = tau_motor.copy()
     if mode_disp:   # (negative only on the way: the solution is k softplus(.) > 0)
         for i in range(nt):
             tm[i] = x[3 + i]
-    ok = integrate(x[0:3], h, kse, kbt, nstart, w, tm * route, musig, act, r, vu, rec, record)
+    nj = jump_nodes.shape[0]
+    off = 3 + nt if mode_disp else 3
+    nst = nstart
+    dn = np.zeros((nj, 3))
+    if nj > 0:
+        # the force proximal of a rod-jump node lacks that node's jump (a guess: unknowns)
+        nst = nstart.copy()
+        for q in range(nj):
+            for j in range(jump_nodes[q]):
+                for c in range(3):
+                    nst[j, c] -= x[off + 3 * q + c]
+    ok = integrate(x[0:3], h, kse, kbt, nst, w, tm * route, musig, act, r, vu, rec, record,
+                   jump_at, dn)
     if not ok:
         return False
+    for q in range(nj):
+        for c in range(3):
+            out[off + 3 * q + c] = x[off + 3 * q + c] - dn[q, c]
     last = rec[-1]
     out[0:3] = last[12:15] - ltip
     if mode_disp:
@@ -362,10 +446,13 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
               act: np.ndarray, r: np.ndarray, k: np.ndarray,
               stretch0: np.ndarray, ell0: np.ndarray, scale: np.ndarray, tol: np.ndarray,
               max_iter: int, vu: np.ndarray, rec: np.ndarray,
-              consistent: bool) -> tuple[int, int, float]:
+              consistent: bool, jump_at: np.ndarray,
+              jump_nodes: np.ndarray) -> tuple[int, int, float]:
     """Newton/Broyden shooting for one robot; ``x``, ``jac``, ``vu`` are updated in place
     (the warm start of the next call) and ``rec`` holds the solution's nodes (node strains
-    re-solved exactly when ``consistent``).
+    re-solved exactly when ``consistent``). ``jump_at`` / ``jump_nodes``: the rod-jump
+    terminations (:func:`_rod_jump`; ``jump_nodes`` their node indices, empty for none), whose
+    force jumps are the last ``3 len(jump_nodes)`` unknowns.
     Returns (status: 0 converged / 1 not converged / 2 integration failed, rod integrations,
     scaled residual norm)."""
     nx = x.shape[0]
@@ -379,7 +466,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     evals = 0
     vu[:] = vu_base
     if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
-                     ltip, k, stretch0, ell0, vu, rec, False, f):
+                     ltip, k, stretch0, ell0, vu, rec, False, f, jump_at,
+                         jump_nodes):
         jac_ok = False
         # restart from the unloaded guess
         x[0:3] = 0.0
@@ -387,7 +475,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
         vu[2] = 1.0
         vu_base[:] = vu
         if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
-                         ltip, k, stretch0, ell0, vu, rec, False, f):
+                         ltip, k, stretch0, ell0, vu, rec, False, f, jump_at,
+                         jump_nodes):
             return 2, 2, np.inf
         evals += 1
     evals += 1
@@ -410,7 +499,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
                 xt[c] += dx
                 vu[:] = vu_base
                 if not _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig,
-                                 route, act, r, ltip, k, stretch0, ell0, vu, rec, False, ft):
+                                 route, act, r, ltip, k, stretch0, ell0, vu, rec, False, ft,
+                                 jump_at, jump_nodes):
                     return 2, evals, np.inf
                 evals += 1
                 for i in range(nx):
@@ -432,7 +522,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
             xt[:] = x + lam * step
             vu[:] = vu_base
             good = _residual(xt, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route,
-                             act, r, ltip, k, stretch0, ell0, vu, rec, False, fn)
+                             act, r, ltip, k, stretch0, ell0, vu, rec, False, fn, jump_at,
+                             jump_nodes)
             evals += 1
             if good:
                 nn = 0.0
@@ -467,7 +558,8 @@ def solve_one(x: np.ndarray, jac: np.ndarray, jac_ok: bool, mode_disp: bool,
     if consistent and status == 0:
         vu[:] = vu_base
         if not _residual(x, mode_disp, h, kse, kbt, nstart, w, tau_motor, musig, route, act, r,
-                         ltip, k, stretch0, ell0, vu, rec, True, f):
+                         ltip, k, stretch0, ell0, vu, rec, True, f, jump_at,
+                         jump_nodes):
             return 2, evals, np.inf
         evals += 1
     # the base strains are the next call's guess
@@ -494,6 +586,8 @@ def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.
     nt = r.shape[1]
     zeros3 = np.zeros(3)
     tau0 = np.zeros(nt)
+    no_jump = np.full(h.shape[1] + 1, -1, dtype=np.int64)
+    no_nodes = np.zeros(0, dtype=np.int64)
     for b in range(nb):
         if dead[b]:   # diverged before: not solved again
             status[b] = 3
@@ -515,7 +609,7 @@ def solve_batch(x: np.ndarray, jac: np.ndarray, jac_ok: np.ndarray, x_older: np.
         st, ev, _ = solve_one(x[b], jac[b], jac_ok[b], True, h[b], kse[b], kbt[b], w, fpt,
                               ftip[b], zeros3, tau0, musig[b], route[b], act[b], r[b], k[b],
                               stretch0[b], ell0[b], scale[b], tol[b], max_iter, vu[b], rec[b],
-                              False)
+                              False, no_jump, no_nodes)
         status[b] = st
         evals[b] = ev
         if st == 0:

@@ -67,7 +67,8 @@ class CosseratPlant(PlantBase):
         self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(self.robots)]
         self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         shapes = {(m.h.size, m.n_tendons) for m in self.models}
-        self._batched = len(shapes) == 1
+        # rod-jump terminations add unknowns the batch kernel does not carry: per robot
+        self._batched = len(shapes) == 1 and not any(m.n_jumps for m in self.models)
         if self._batched:
             self._stack()
         self.reset()
@@ -189,6 +190,9 @@ class CosseratPlant(PlantBase):
             solver._jac[True][:] = self._bjac[b]
             solver._jac_ok[True] = bool(self._bjac_ok[b])
             solver._vu[True][:] = self._bvu[b]
+            # the branch check compares with the last accepted shape: the batch kernel's
+            solver._frames[True] = self._brec[b][self.models[b].section_end_nodes,
+                                                 3:12].reshape(-1, 3, 3).copy()
             if self._last_loads is None:
                 solver._last.pop(True, None)
             else:  # the loads the warm start belongs to, for the continuation
