@@ -21,6 +21,10 @@ rod:
   # 10 disks 20 mm apart per segment (the last at the segment's end); RK4 with 2 steps per
   # disk interval keeps the tip within ~1e-3 mm of a converged adaptive integration.
   steps_per_disk: 2
+  # TDCR-Modeling's CR model (its reference answers): where tendons 1-3 end, the rod's strains
+  # jump by their force alone; tendons 4-6 kink there without loading the rod. The default,
+  # continuous, would apply that kink's force too: up to ~1 mm at the tip on twisted shapes.
+  tendon_termination: rod_jump
   sections:
     - {name: segment1, length_mm: 200.0, disks: 10, disk_mass_kg: 0.0}
     - {name: segment2, length_mm: 200.0, disks: 10, disk_mass_kg: 0.0}

@@ -3,6 +3,11 @@
 point, adaptive ``scipy.integrate.solve_ivp`` (rtol 1e-10), jump conditions where tendons end,
 and 6 shooting unknowns (base strains) solved with ``scipy.optimize.fsolve``.
 
+Where tendons end while others pass, ``termination="rod_jump"`` (TDCR-Modeling's CR model:
+the rod's strains jump by the ending tendons' wrench alone) or ``"continuous"`` (the wrench
+of rod and tendons together is continuous; the new strains are solved with ``fsolve`` at the
+junction), the two conventions of ``rod.tendon_termination``.
+
 Shares no code with ``fuzzydsl.sim.cosserat`` (which integrates the combined rod+tendon wrench
 with fixed-step RK4 and 3 unknowns). No gravity; tip force/moment in the base frame.
 """
@@ -12,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import fsolve
+
+E3 = np.array([0.0, 0.0, 1.0])
 
 
 def _hat(x: np.ndarray) -> np.ndarray:
@@ -65,9 +72,10 @@ def _tendon_wrench(rot, v, u, r, tau):
     return force, moment
 
 
-def solve(lengths, kse, kbt, r, end_section, tau, f_tip, l_tip, guess):
-    """Tip position (and the solved base strains) for tendons ``r`` ``(nt, 3)`` ending at
-    section ``end_section`` with tensions ``tau``."""
+def solve(lengths, kse, kbt, r, end_section, tau, f_tip, l_tip, guess,
+          termination="rod_jump", rtol=1e-10):
+    """Tip position, tip frame and the boundary residual for tendons ``r`` ``(nt, 3)``
+    ending at section ``end_section`` with tensions ``tau``."""
     kse, kbt = np.diag(kse), np.diag(kbt)
     r = np.asarray(r, dtype=float)
     tau = np.asarray(tau, dtype=float)
@@ -79,11 +87,23 @@ def solve(lengths, kse, kbt, r, end_section, tau, f_tip, l_tip, guess):
         for s in range(n_sec):
             act = end_section >= s
             sol = solve_ivp(_segment_ode(kse, kbt, r[act], tau[act]), (0.0, lengths[s]), y,
-                            rtol=1e-10, atol=1e-12, method="RK45")
+                            rtol=rtol, atol=1e-12, method="DOP853")
             y = sol.y[:, -1].copy()
             ends = end_section == s
             rot, v, u = y[3:12].reshape(3, 3), y[12:15], y[15:18]
-            if s < n_sec - 1:
+            if s < n_sec - 1 and termination == "continuous":
+                nxt = end_section > s
+                f_a, l_a = _tendon_wrench(rot, v, u, r[act], tau[act])
+                n_tot = rot @ kse @ (v - E3) - f_a
+                m_tot = rot @ kbt @ u - l_a
+
+                def junction(vu, rot=rot, nxt=nxt, n_tot=n_tot, m_tot=m_tot):
+                    f_p, l_p = _tendon_wrench(rot, vu[:3], vu[3:], r[nxt], tau[nxt])
+                    return np.concatenate([rot @ kse @ (vu[:3] - E3) - f_p - n_tot,
+                                           rot @ kbt @ vu[3:] - l_p - m_tot])
+
+                y[12:18] = fsolve(junction, y[12:18], xtol=1e-13)
+            elif s < n_sec - 1:
                 f_e, l_e = _tendon_wrench(rot, v, u, r[ends], tau[ends])
                 y[12:15] = v - np.linalg.solve(kse, rot.T @ f_e)
                 y[15:18] = u - np.linalg.solve(kbt, rot.T @ l_e)

@@ -29,6 +29,14 @@ def demo():
     return robot, rod_model(robot)
 
 
+@pytest.fixture(scope="module")
+def demo_continuous():
+    """tdcr_demo with the continuous termination (tdcr_demo.yaml uses TDCR-Modeling's
+    rod_jump): one conservative body whose wrench balances everywhere."""
+    robot = load_rod_robot(DEMO, ["rod.tendon_termination=continuous"])
+    return robot, rod_model(robot)
+
+
 def _ei(robot) -> float:
     bb = robot.rod.backbone
     return bb.youngs_modulus_gpa * 1e3 * bb.second_moment_mm4
@@ -72,10 +80,10 @@ def test_equal_tensions_only_compress_axially(demo) -> None:
 
 
 @pytest.mark.parametrize("mu,sliding", [(0.0, 1.0), (0.3, 1.0), (0.3, -0.5)])
-def test_equilibrium_residuals_vanish(demo, mu: float, sliding: float) -> None:
+def test_equilibrium_residuals_vanish(demo_continuous, mu: float, sliding: float) -> None:
     """Rod-only wrench from the strains at every node vs a free-body balance of the distal part
     (with friction the local tensions vary along the rod; the balance must still close)."""
-    _, model = demo
+    _, model = demo_continuous
     f_tip = np.array([0.2, -0.3, 0.1])
     sol = RodSolver(model).solve_tensions([2.0, 0.0, 1.0, 0.0, 1.5, 0.0], tip_force=f_tip,
                                           friction=mu, sliding=sliding, routing_wrap_rad=0.5)
@@ -127,17 +135,32 @@ def test_against_rucker_reference_more(demo, tau, force) -> None:
     _check_reference(demo, tau, force)
 
 
-def _check_reference(demo, tau, force) -> None:
+# twisted, loaded shapes where the two termination conventions differ (by 0.36 and 0.021 mm)
+TWISTED = [([0, 0, 8, 0, 0, 8], [0, -1, 0], 0.2), ([2, 1, 0, 0, 1, 3], [0.5, 0.5, 0], 0.01)]
+
+
+@pytest.mark.parametrize("tau,force,differ_mm", TWISTED)
+def test_both_termination_conventions_against_the_reference(demo, demo_continuous, tau,
+                                                            force, differ_mm) -> None:
+    """Each convention of rod.tendon_termination against the reference integrating that
+    convention, and the two really differ (else this would not test the option)."""
+    tip_jump = _check_reference(demo, tau, force, "rod_jump")
+    tip_cont = _check_reference(demo_continuous, tau, force, "continuous")
+    assert np.linalg.norm(tip_jump - tip_cont) > differ_mm
+
+
+def _check_reference(demo, tau, force, termination="rod_jump") -> np.ndarray:
     _, model = demo
     sol = RodSolver(model).solve_tensions(tau, tip_force=force)
     assert sol.converged
     guess = sol.strains[0]  # a start only: fsolve must drive its own residual to zero
     tip, rot, res = rucker_reference.solve(
         model.section_lengths, model.kse[0], model.kbt[0], model.r, model.tendon_end_section,
-        tau, np.array(force, float), np.zeros(3), guess)
+        tau, np.array(force, float), np.zeros(3), guess, termination)
     assert res < 1e-4   # the reference's own fsolve residual (N, N mm)
-    assert np.linalg.norm(tip - sol.tip_position) < 0.05   # target: 1 mm
-    np.testing.assert_allclose(rot, sol.tip_rotation, atol=1e-3)
+    assert np.linalg.norm(tip - sol.tip_position) < 0.01   # target: 1 mm, wanted 0.1 mm
+    np.testing.assert_allclose(rot, sol.tip_rotation, atol=1e-4)
+    return sol.tip_position
 
 
 def test_warm_start_reuses_the_solution(demo) -> None:
@@ -375,13 +398,13 @@ def test_statics_cli_friction_branches(tmp_path, capsys) -> None:
     assert "--friction-mu" in capsys.readouterr().err
 
 
-def test_energy_reciprocity_of_the_frictionless_rod(demo) -> None:
+def test_energy_reciprocity_of_the_frictionless_rod(demo_continuous) -> None:
     """Without friction the statics derive from a potential, Pi = U_rod + sum tau_i l_i -
     F . p_tip (a constant tension stores tau l; l_i the tendon's path length). Its minimum
     Pi*(tau, F) has dPi*/dtau_i = l_i and dPi*/dF = -p_tip, so the mixed second derivatives
     agree (Maxwell-Betti): dl_i/dtau_j = dl_j/dtau_i and dl_i/dF_k = -dp_k/dtau_i. With friction
     the tendon load is not conservative and the symmetry breaks."""
-    _, model = demo
+    _, model = demo_continuous
     tau0 = np.array([2.0, 0.5, 1.0, 0.3, 1.5, 0.4])
     f0 = np.array([0.2, -0.3, 0.1])
     anchors = model.section_end_nodes[model.tendon_end_section]
