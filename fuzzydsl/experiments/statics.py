@@ -14,9 +14,10 @@ bending up to that point) or ``release`` (paid out, the unloading branch: it ris
 tensions; a cable that sticks lies between them. The JSON then also has the tension each
 tendon has left at its anchor. The JSON
 has ``tip_position_mm``, ``tip_rotation`` (3 x 3, rows), ``converged`` / ``diverged``, the
-backbone points, the tendon displacements (change of each tendon's path length) and the
-constant-curvature shape for those displacements (per section, least squares of the arc model),
-which the plot draws for comparison. A solve that does not converge is reported as such (exit
+backbone points, the base strains ``v``, ``u`` (``base_strains``), the tendon displacements
+(change of each tendon's path length) and the constant-curvature shape for those
+displacements (per section, least squares of the arc model), which the plot draws for
+comparison. A solve that does not converge is reported as such (exit
 code 2, ``diverged: true``, no tip position).
 """
 
@@ -139,6 +140,9 @@ def solve_statics(robot: Any, tensions: list[float], tip_force: list[float],
     data.update(
         tip_position_mm=sol.tip_position.tolist(),
         tip_rotation=sol.tip_rotation.tolist(),
+        # the shooting unknowns' solution (v, then u in 1/mm, body frame): lets another solver
+        # start from this equilibrium (tests/sim/tdcr_sweep.py's reference does)
+        base_strains=sol.strains[0].tolist(),
         section_ends_mm=sol.positions[model.section_end_nodes].tolist(),
         backbone_mm=sol.positions.tolist(),
         disks_mm=sol.positions[model.disk_nodes].tolist(),

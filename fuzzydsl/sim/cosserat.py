@@ -235,7 +235,8 @@ class RodSolver:
         # rod-jump force unknowns: a force that moves the tip's moment by the moment tolerance
         fscale, ftol = 1e-2 * self._mscale / model.length, self._tol_m / model.length
         self._scale_tol = {
-            d: (np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx), np.full(nj3, fscale)]),
+            d: (np.concatenate([np.full(3, 1e-2 * self._mscale), np.ones(nx),
+                                np.full(nj3, fscale)]),
                 np.concatenate([np.full(3, self._tol_m), np.full(nx, STRETCH_TOL_MM),
                                 np.full(nj3, ftol)]))
             for d, nx in ((False, 0), (True, nt))}
@@ -343,8 +344,10 @@ class RodSolver:
                 tries += 1
                 target = min(1.0, lam + dlam)
                 mid = tuple(a + target * (b - a) for a, b in zip(prev, loads, strict=True))
+                # the secant predictor along the walk for every solver (the one-shot statics
+                # too): without it heavy loads (cr3, 0.4 kg hung sideways) are not reached
                 status, e2, res = self._attempt(disp, mid, ell0, k,
-                                                dlam > CONTINUATION_MIN_STEP)
+                                                dlam > CONTINUATION_MIN_STEP, predict=True)
                 evals += e2
                 if status == 0:
                     lam = target
@@ -375,7 +378,7 @@ class RodSolver:
             float(res), psi, rod_t)
 
     def _attempt(self, disp: bool, loads: tuple[Array, ...], ell0: Array,
-                 k: Array, check_turn: bool) -> tuple[int, int, float]:
+                 k: Array, check_turn: bool, predict: bool = False) -> tuple[int, int, float]:
         """One solve from the warm start; status 3 when it converged but turned a section
         end by more than :data:`MAX_TURN_RAD` (with ``check_turn``): not accepted."""
         m = self.model
@@ -386,7 +389,7 @@ class RodSolver:
         x, jac, vu = self._x[disp], self._jac[disp], self._vu[disp]
         x_prev, jac_prev, vu_prev = x.copy(), jac.copy(), vu.copy()
         older = self._x_older.get(disp)
-        if older is not None and self.predict:
+        if older is not None and (self.predict or predict):
             x += x - older   # linear extrapolation of a smoothly moving solution
         status, evals, res = ker.solve_one(
             x, jac, self._jac_ok[disp], disp, m.h, m.kse, m.kbt, w, fpt, ftip, ltip, tau, musig,
