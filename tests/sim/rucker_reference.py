@@ -1,7 +1,7 @@
 """An independent reference for the Cosserat tests: Rucker & Webster's derivative form (the
 "CR" model of TDCR-Modeling) — strains ``v, u`` as ODE states with the 6x6 linear system per
 point, adaptive ``scipy.integrate.solve_ivp`` (rtol 1e-10), jump conditions where tendons end,
-and 6 shooting unknowns (base strains) solved with ``scipy.optimize.fsolve``.
+and 6 shooting unknowns (base strains) solved by a damped Newton iteration.
 
 Where tendons end while others pass, ``termination="rod_jump"`` (TDCR-Modeling's CR model:
 the rod's strains jump by the ending tendons' wrench alone) or ``"continuous"`` (the wrench
@@ -114,6 +114,34 @@ def solve(lengths, kse, kbt, r, end_section, tau, f_tip, l_tip, guess,
                 res = np.concatenate([n_end - f_e - f_tip, m_end - l_e - l_tip])
         return (res, y) if full else res
 
-    x = fsolve(shoot, guess, xtol=1e-12)
+    x = _newton(shoot, np.asarray(guess, dtype=float))
     res, y = shoot(x, full=True)
     return y[0:3], y[3:12].reshape(3, 3), float(np.abs(res).max())
+
+
+def _newton(fun, x, res_tol=1e-10, max_iter=40):
+    """Damped Newton with a forward-difference Jacobian, stopped on the residual itself
+    (N, N mm): fsolve's relative step test never passes on unknowns that are exactly zero by
+    symmetry and then runs to its evaluation limit (minutes per case)."""
+    f = fun(x)
+    for _ in range(max_iter):
+        if np.abs(f).max() < res_tol:
+            break
+        jac = np.empty((f.size, x.size))
+        for j in range(x.size):
+            dx = 1e-7 * max(abs(x[j]), 1e-2)
+            xj = x.copy()
+            xj[j] += dx
+            jac[:, j] = (fun(xj) - f) / dx
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
+        lam = 1.0
+        while lam > 1e-4:
+            xn = x + lam * step
+            fn = fun(xn)
+            if np.all(np.isfinite(fn)) and np.linalg.norm(fn) < np.linalg.norm(f):
+                break
+            lam *= 0.5
+        else:
+            break   # no descent: the caller sees the residual
+        x, f = xn, fn
+    return x

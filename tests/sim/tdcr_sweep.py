@@ -75,7 +75,7 @@ def cases(fast: bool = False) -> list[Case]:
         if fast and tendon not in (0, 4):
             continue
         out.append(Case("single", _tau({tendon: t}), zero))
-    s_pairs = [(2, 1), (4, 2), (6, 3), (4, 1), (8, 3), (3, 3)] if not fast else [(4, 2)]
+    s_pairs = [(2, 1), (4, 2), (6, 3), (4, 1), (8, 3), (8, 2)] if not fast else [(4, 2)]
     for prox, (t1, t2) in itertools.product(range(3), s_pairs):
         if fast and prox != 1:
             continue
