@@ -27,14 +27,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fuzzydsl.semantics import activation as act
 from fuzzydsl.semantics.norms import TNORMS
 
-from .outputs import OutputPlan
+from .outputs import OutputPlan, _impl_name
 
 if TYPE_CHECKING:  # pragma: no cover
     from .evaluator import _Block
@@ -292,9 +292,3 @@ class FusedOutputs:
             A = np.where(mask.take(b.act_rule, axis=1), A, 0.0)
         return A
 
-
-def _impl_name(fn: Any) -> str:
-    for name, norm in TNORMS.items():
-        if norm.raw is fn:  # type: ignore[attr-defined]
-            return name
-    raise KeyError(fn)  # pragma: no cover - impl_groups hold TNORMS' kernels

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from fuzzydsl.backends.numpy import jit
 from fuzzydsl.backends.numpy.centroid import AnalyticCentroid
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
@@ -34,6 +35,9 @@ _sum_reduce = np.add.reduce
 ANALYTIC_MIN_ROWS = 16  # below this, sampling the set costs fewer NumPy calls
 _CACHE_ELEMENTS = 1 << 17  # rows x grid points per slice of a batch (1 MiB of float64)
 _IMPLIED_ELEMENTS = 1 << 16  # up to this many rows x slots x points, implications at once
+#: from this many rows on, sampled sets go through the compiled kernel (:mod:`.jit`) where it
+#: applies; below, NumPy (no compile delay for a control loop's few rows)
+JIT_MIN_ROWS = 64
 
 
 @dataclass
@@ -78,6 +82,7 @@ class OutputPlan:
     M_slots: Array | None = None  # (K, res) the static membership of each slot's term
     slot_impls: list[tuple[Any, Array]] = field(default_factory=list)  # (I, its slots)
     defuzzify: Any = None
+    sampled: jit.SampledIntegral | None = None  # the compiled batch path, where it applies
     exact_form: Any = None  # fuzzydsl.semantics.exact.ExactForm of an exact integral
     # weighted
     weighting: str = "automatic"
@@ -188,6 +193,40 @@ class OutputPlan:
         if self.exact_form is not None:
             self.fast, self.analytic, self.impl_groups = False, None, []
         self.zero_start = self._zero_starts(used)
+        self.sampled = self._sampled(used)
+
+    def _sampled(self, used: set[int]) -> jit.SampledIntegral | None:
+        """The compiled plan of this output's sampled set (:mod:`.jit`), or None where it does
+        not apply: exact integrals, terms that depend on the inputs, norms it does not compile,
+        or an analytic centroid (cheaper still)."""
+        o = self.var
+        d = o.defuzzifier
+        if (self.exact_form is not None or not self.slots or (used & self.dynamic)
+                or (self.fast and self.analytic is not None) or not jit.available()):
+            return None
+        kind = "centroid" if self.is_centroid else (
+            "" if d.kind == "centroid" else d.kind)  # type: ignore[union-attr]
+        if self.fast:
+            # the fast path's per-term degrees (see _integral): I(d_t, M_t) joined by maximum
+            # from 0 -- its clamp at 0 included; a term adds nothing where its membership is 0
+            # (I(d, 0) <= 0 for both implications), so it runs over its support only
+            terms, impls = [], []
+            for g in self.impl_groups:
+                terms += g.terms.tolist()
+                impls += [_impl_name(g.implication)] * len(g.terms)
+            if not jit.supports(impls, "maximum"):
+                return None
+            support = []
+            for t in terms:
+                nz = np.flatnonzero(self.M[t])  # type: ignore[index]
+                support.append((int(nz[0]), int(nz[-1]) + 1) if nz.size else (0, 0))
+            return jit.SampledIntegral(self.M, self.x, terms, impls, "maximum",  # type: ignore
+                                       kind, self.defuzzify, support)
+        impls = [str(s.implication) for s in self.slots]
+        if not jit.supports(impls, o.aggregation):
+            return None
+        return jit.SampledIntegral(self.M, self.x, self.slot_terms, impls,  # type: ignore
+                                   str(o.aggregation), kind, self.defuzzify)
 
     def _zero_starts(self, used: set[int]) -> bool:
         """Whether aggregating the first triggered slot into the empty set (all 0) gives the
@@ -264,6 +303,9 @@ class OutputPlan:
                                    [str(s.implication) for s in self.slots],
                                    str(self.var.aggregation), Dz)
         if self.integral:
+            if (self.sampled is not None and n >= JIT_MIN_ROWS and capture is None
+                    and (order is None or order.ndim == 1)):
+                return self._compiled(D, mask, order)
             step = max(1, _CACHE_ELEMENTS // self.x.size)  # type: ignore[union-attr]
             if n <= step or capture is not None or (self.analytic is not None and self.fast):
                 return self._integral(D, mask, X, env, capture, order)
@@ -278,6 +320,24 @@ class OutputPlan:
                     None if order is None or order.ndim == 1 else order[a:b])
             return out
         return self._weighted(D, mask, X, env)
+
+    def _compiled(self, D: Array, mask: Array | None, order: Array | None) -> Array:
+        """The sampled set and its defuzzification by :mod:`.jit` (the same values as
+        :meth:`_integral`, sums to rounding)."""
+        if not self.fast:
+            return self.sampled(D, mask, order)  # type: ignore[misc]
+        if mask is not None:
+            D = np.where(mask, D, 0.0)
+        parts = []
+        for g in self.impl_groups:
+            if g.identity:
+                parts.append(D)
+            elif g.unique:
+                parts.append(D.take(g.slots, axis=1))
+            else:
+                parts.append(np.maximum.reduceat(D.take(g.slots, axis=1), g.starts, axis=1))
+        Dt = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
+        return self.sampled(Dt, None, None)  # type: ignore[misc]
 
     def _integral(self, D: Array, mask: Array | None, X: Array, env: Mapping[str, Any],
                   capture: dict[str, Any] | None, order: Array | None) -> Array:
@@ -442,6 +502,13 @@ class OutputPlan:
         if self.lock_range:
             v = np.clip(v, self.var.minimum, self.var.maximum)
         return v
+
+
+def _impl_name(fn: Any) -> str:
+    for name, norm in TNORMS.items():
+        if norm.raw is fn:  # type: ignore[attr-defined]
+            return name
+    raise KeyError(fn)  # pragma: no cover - impl_groups hold TNORMS' kernels
 
 
 def _is_static(term: ir.Term) -> bool:
