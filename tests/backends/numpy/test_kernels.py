@@ -71,3 +71,45 @@ def test_s_and_z_shapes_in_one_kernel_equal_the_semantics(heights: float) -> Non
     want = np.where(is_z, T.z_shape(x, S, E, h), T.s_shape(x, S, E, h))
     assert_same_bits(got, want)
     assert family("z_shape", (0.0, np.inf)) == "z_shape"
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("kind", sorted(T.SHAPES))
+def test_every_family_kernel_equals_the_semantics(kind: str) -> None:
+    """Each kind through :func:`family` and :func:`prepare` as the membership table builds
+    it: one term at a time, all terms of a family in one call on one input column, and on one
+    column per term (terms of several inputs in one group)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[2] / "semantics"))
+    from test_terms import EDGE_X, _params
+
+    rng = np.random.default_rng(11)
+    sets = _params(kind, rng, 30)
+    points = np.asarray([p for s in sets for p in s], float)
+    points = points[np.isfinite(points)]
+    x = np.concatenate([rng.uniform(-7, 7, 200), EDGE, EDGE_X, points,
+                        np.nextafter(points, -np.inf), np.nextafter(points, np.inf)])[:, None]
+    by: dict[str, list[tuple[float, ...]]] = {}
+    for p in sets:
+        by.setdefault(family(kind, p), []).append(p)
+    def make(fam: str, cols: list, heights: np.ndarray):  # noqa: ANN202
+        if fam == "spline":
+            return prepare_splines(np.full(cols[0].shape, kind == "z_shape"), *cols, heights)
+        return prepare(fam, *cols, heights)
+
+    for fam, members in by.items():
+        cols = [np.asarray([c]) for c in zip(*members, strict=True)]
+        for h in (1.0, 0.7):
+            heights = np.where(rng.random(len(members)) < 0.5, 1.0, h)[None, :]
+            want = T.SHAPES[kind](x, *cols, heights)
+            with silenced():
+                f = make(fam, cols, heights)
+                assert_same_bits(f(x), want)
+                xs = x + np.zeros((1, len(members)))  # one column per term
+                assert_same_bits(f(xs), T.SHAPES[kind](xs, *cols, heights))
+            for p, hh in zip(members, heights[0], strict=True):
+                with silenced():
+                    one = make(fam, [np.asarray([[v]]) for v in p], np.asarray([[hh]]))(x)
+                assert_same_bits(one, T.SHAPES[kind](x, *p, hh))
