@@ -115,6 +115,8 @@ def prepare(kind: str, *params_and_height: Any) -> Kernel:
     *params, height = (_row(p) for p in params_and_height)
     if kind in ("concave:up", "concave:down"):
         return _scaled(_concave(kind == "concave:up", *params), height)
+    if kind == "rectangle":
+        return _rectangle(*params, height)
     if all(bool(np.all(np.isfinite(p))) for p in params):
         if kind == "pi_shape" and bool(np.all(np.isfinite(0.5 * (params[0] + params[1])))) \
                 and bool(np.all(np.isfinite(0.5 * (params[2] + params[3])))):
@@ -161,6 +163,20 @@ def _concave(up: bool, i: Array, e: Array) -> Kernel:
 
         def f(x: Array) -> Array:
             return _where(x <= e, 1.0, num / (c + x))
+    return f
+
+
+def _rectangle(start: Array, end: Array, h: Array) -> Kernel:
+    r"""``h`` on ``[min(s, e), max(s, e)]`` (the ends ordered once, as the semantics' Python-like
+    min and max), else 0, NaN for NaN: ``h * (guard * inside)`` is ``h * 1.0`` or ``h * 0.0``
+    for a number."""
+    lo = np.where(np.less(end, start), end, start)
+    hi = np.where(np.greater(end, start), end, start)
+    h_one = bool(np.all(h == 1.0))
+
+    def f(x: Array) -> Array:
+        y = _where((lo <= x) & (x <= hi), 1.0, _where(x != x, np.nan, 0.0))
+        return y if h_one else h * y
     return f
 
 
