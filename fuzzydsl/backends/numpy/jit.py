@@ -1,10 +1,11 @@
-r"""Sampled integral outputs of a batch, compiled: the semantics' own norms under numba.
+r"""Sampled integral outputs, compiled: the semantics' own norms under numba.
 
-For a batch, an integral output samples :math:`y_i = S_k I_k(d_{rk}, M_{t_k i})` on its grid
+For each row, an integral output samples :math:`y_i = S_k I_k(d_{rk}, M_{t_k i})` on its grid
 and defuzzifies it, row by row. In NumPy every norm is a few passes over ``(rows, res)``
 temporaries, so memory traffic, not arithmetic, is the cost (and pyfuzzylite pays the same).
-Here one compiled loop per batch keeps a row's set (``res`` floats) in L1: per slot, the
-implication over the grid, then the aggregation, then the defuzzifier, in one pass.
+For one row, those passes are some twenty NumPy calls. Here one compiled loop keeps a row's
+set (``res`` floats) in L1: per slot, the implication over the grid, then the aggregation, then
+the defuzzifier, in one pass.
 
 No norm is written again: the kernels below are the ``.raw`` functions of
 :mod:`fuzzydsl.semantics.norms` themselves, compiled by numba for scalars (``error_model
@@ -15,11 +16,14 @@ The centroid and the maxima defuzzifiers sum in eight interleaved partial sums (
 pairwise sum does for short rows): the same maxima, sums equal to rounding (1e-15 relative).
 Other defuzzifiers get the sampled sets and run as the semantics define them.
 
-numba is imported, and the kernel compiled, only for the first batch that needs it. Each kernel
-is written as a small module to a cache folder and compiled with numba's disk cache: about two
-seconds the first time on a machine, a fraction of a second in later processes. The module's
-name hashes its source with this file, ``norms.py`` (numba does not track the functions it
-compiles in) and the numba and NumPy versions, so a change in any of them compiles afresh.
+One kernel serves every output: the aggregation, the implication of each slot and the
+defuzzifier are codes, each (aggregation, implication) pair its own loop. numba is imported, and
+the kernel loaded, at the first evaluation that needs it. The kernel is written as a small
+module to a cache folder and compiled with numba's disk cache: some ten seconds once on a
+machine, about half a second in each later process (plus numba's import). The module's name
+hashes its source with this file, ``norms.py`` (numba does not track the functions it compiles
+in) and the numba and NumPy versions, so a change in any of them compiles afresh.
+``FUZZYDSL_JIT=0`` leaves every output to NumPy.
 """
 
 from __future__ import annotations
@@ -46,7 +50,7 @@ DEFUZZIFIERS = ("centroid", "mean_of_maximum", "smallest_of_maximum", "largest_o
 #: rows per kernel call when the sets are returned (bounds the (rows, res) buffer)
 SET_ROWS = 256
 
-_kernels: dict[tuple[tuple[str, ...], str, str], Any] = {}
+_kernel: list[Any] = []  # the compiled kernel, once loaded
 
 
 def supports(implications: list[str], aggregation: str | None) -> bool:
@@ -55,7 +59,10 @@ def supports(implications: list[str], aggregation: str | None) -> bool:
 
 
 def available() -> bool:
-    """Whether numba can be imported (it is a dependency; this guards a broken install)."""
+    """Whether the kernel is to be used: not with ``FUZZYDSL_JIT=0`` in the environment, and
+    numba importable (it is a dependency; this guards a broken install)."""
+    if os.environ.get("FUZZYDSL_JIT", "1") == "0":
+        return False
     try:
         import numba  # noqa: F401
     except ImportError:  # pragma: no cover - numba is a dependency
@@ -63,29 +70,34 @@ def available() -> bool:
     return True
 
 
-def _compile(implications: tuple[str, ...], aggregation: str, defuzzifier: str) -> Any:
-    """The kernel for these implications (slot codes: positions in ``implications``), this
-    aggregation and defuzzifier: only their loops are generated, so it compiles in a second or
-    two -- once per machine where a cache folder is writable (:func:`_module_file`)."""
-    source = _module_source(implications, aggregation, defuzzifier)
-    path = _module_file(source)
-    if path is None:  # no writable cache: compiled in memory, once per process
-        scope: dict[str, Any] = {}
-        exec(compile(source.replace("cache=True", "cache=False"),  # noqa: S102
-                     "<fuzzydsl.backends.numpy.jit kernel>", "exec"), scope)
-        return scope["kernel"]
-    spec = importlib.util.spec_from_file_location(path.stem, path)
-    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
-    # registered before it runs: numba's cache finds a kernel's globals through its module name
-    sys.modules[path.stem] = module
-    spec.loader.exec_module(module)  # type: ignore[union-attr]
-    return module.kernel
+def kernel() -> Any:
+    """The compiled kernel (every norm and defuzzifier above, chosen by codes at run time),
+    loaded once per process: from numba's disk cache where a cache folder is writable
+    (:func:`_module_file`), else compiled in memory."""
+    if not _kernel:
+        source = _module_source()
+        path = _module_file(source)
+        if path is None:
+            scope: dict[str, Any] = {}
+            exec(compile(source.replace("cache=True", "cache=False"),  # noqa: S102
+                         "<fuzzydsl.backends.numpy.jit kernel>", "exec"), scope)
+            _kernel.append(scope["kernel"])
+        else:
+            spec = importlib.util.spec_from_file_location(path.stem, path)
+            module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+            # registered before it runs: numba's cache finds a kernel's globals by module name
+            sys.modules[path.stem] = module
+            spec.loader.exec_module(module)  # type: ignore[union-attr]
+            _kernel.append(module.kernel)
+    return _kernel[0]
 
 
-def _module_source(implications: tuple[str, ...], aggregation: str, defuzzifier: str) -> str:
-    """A module defining ``kernel``: the semantics' norms compiled as scalars, one fused loop
-    per implication over the slot's stretch of the grid (slices, not a range with a variable
-    start: LLVM vectorises only the former), then the defuzzifier."""
+def _module_source() -> str:
+    """A module defining ``kernel``: the semantics' norms compiled as scalars, and per
+    (aggregation, implication) pair one fused loop over a slot's stretch of the grid (slices,
+    not a range with a variable start: LLVM vectorises only the former), then the
+    defuzzifier. The pair and the defuzzifier are codes (positions in :data:`SNORMS`,
+    :data:`TNORMS`, :data:`DEFUZZIFIERS`; ``len(DEFUZZIFIERS)``: return the sets)."""
     head = [
         "import numba",
         "import numpy as np",
@@ -93,16 +105,17 @@ def _module_source(implications: tuple[str, ...], aggregation: str, defuzzifier:
         "from fuzzydsl.semantics import norms",
         "_scalar = numba.njit(inline='always', error_model='numpy')",
         "psum8 = _scalar(_psum8)",
-        f"S = _scalar(norms.SNORMS[{aggregation!r}].raw)",
     ]
+    head += [f"S{j} = _scalar(norms.SNORMS[{n!r}].raw)" for j, n in enumerate(SNORMS)]
+    head += [f"T{c} = _scalar(norms.TNORMS[{n!r}].raw)" for c, n in enumerate(TNORMS)]
     cases = []
-    for c, name in enumerate(implications):
-        head.append(f"T{c} = _scalar(norms.TNORMS[{name!r}].raw)")
-        cases.append(f"            {'if' if c == 0 else 'elif'} c == {c}:\n"
-                     f"                for i in range(b - a):\n"
-                     f"                    ys[i] = S(ys[i], T{c}(d, ms[i]))\n")
-    body = _KERNEL.replace("{cases}\n", "".join(cases)).replace(
-        "{defuzzify}\n", _defuzzify_source(defuzzifier))
+    for j in range(len(SNORMS)):
+        cases.append(f"            {'if' if j == 0 else 'elif'} agg == {j}:")
+        for c in range(len(TNORMS)):
+            cases.append(f"                {'if' if c == 0 else 'elif'} c == {c}:\n"
+                         f"                    for i in range(b - a):\n"
+                         f"                        ys[i] = S{j}(ys[i], T{c}(d, ms[i]))")
+    body = _KERNEL.replace("{cases}", "\n".join(cases))
     return "\n".join(head) + "\n\n\n@numba.njit(error_model='numpy', cache=True)" + body
 
 
@@ -152,19 +165,12 @@ def _psum8(a: Array, n: int) -> float:
     return s
 
 
-def kernel_for(implications: tuple[str, ...], aggregation: str, defuzzifier: str) -> Any:
-    """The compiled kernel for these norms and defuzzifier (any other than those in
-    :data:`DEFUZZIFIERS`: the kernel returns the sampled sets), made once per process."""
-    key = (implications, aggregation, defuzzifier)
-    if key not in _kernels:
-        _kernels[key] = _compile(*key)
-    return _kernels[key]
-
-
-# the kernel's source: {cases} (one loop per implication) and {defuzzify} filled in by
-# _compile
+# the kernel's source; {cases}: the loops of every (aggregation, implication) pair. Per row:
+# the set from 0, slot by slot in trigger order, then the defuzzifier: the centroid
+# sum x y / sum y (0/0 and NaN give NaN); the maxima, the points where y is its positive
+# maximum (NaN anywhere, or no positive value, gives NaN); or the sets themselves
 _KERNEL = """
-def kernel(D, mask, use_mask, order, slot_term, slot_impl, lo, hi, M, x, out, Y):
+def kernel(D, mask, use_mask, order, slot_term, slot_impl, lo, hi, M, x, agg, dz, out, Y):
     n = D.shape[0]
     R = M.shape[1]
     y = np.empty(R)
@@ -183,70 +189,45 @@ def kernel(D, mask, use_mask, order, slot_term, slot_impl, lo, hi, M, x, out, Y)
             ys = y[a:b]
             ms = M[slot_term[k], a:b]
 {cases}
-{defuzzify}
-"""
-
-_SETS = """
-        for i in range(R):
-            Y[r, i] = y[i]
-"""
-
-_CENTROID = """
-        # sum x y / sum y (0/0 and NaN give NaN)
-        for i in range(R):
-            w[i] = x[i] * y[i]
-        out[r] = psum8(w, R) / psum8(y, R)
-"""
-
-# the maxima: the points where y is its (positive) maximum; NaN anywhere gives NaN
-_MAXIMA = """
-        top = -np.inf
-        bad = False
-        for i in range(R):
-            if y[i] != y[i]:
-                bad = True
-            elif y[i] > top:
-                top = y[i]
-        if bad or not top > 0.0:
-            out[r] = np.nan
-            continue
-{pick}
-"""
-
-_PICK = {
-    "mean_of_maximum": """
-        count = 0
-        for i in range(R):
-            if y[i] == top:
-                w[i] = x[i]
-                count += 1
+        if dz == 0:
+            for i in range(R):
+                w[i] = x[i] * y[i]
+            out[r] = psum8(w, R) / psum8(y, R)
+        elif dz == 4:
+            for i in range(R):
+                Y[r, i] = y[i]
+        else:
+            top = -np.inf
+            bad = False
+            for i in range(R):
+                if y[i] != y[i]:
+                    bad = True
+                elif y[i] > top:
+                    top = y[i]
+            if bad or not top > 0.0:
+                out[r] = np.nan
+            elif dz == 1:
+                count = 0
+                for i in range(R):
+                    if y[i] == top:
+                        w[i] = x[i]
+                        count += 1
+                    else:
+                        w[i] = 0.0
+                out[r] = psum8(w, R) / count
+            elif dz == 2:
+                best = np.inf
+                for i in range(R):
+                    if y[i] == top and x[i] < best:
+                        best = x[i]
+                out[r] = best
             else:
-                w[i] = 0.0
-        out[r] = psum8(w, R) / count
-""",
-    "smallest_of_maximum": """
-        best = np.inf
-        for i in range(R):
-            if y[i] == top and x[i] < best:
-                best = x[i]
-        out[r] = best
-""",
-    "largest_of_maximum": """
-        best = -np.inf
-        for i in range(R):
-            if y[i] == top and x[i] > best:
-                best = x[i]
-        out[r] = best
-""",
-}
-
-
-def _defuzzify_source(defuzzifier: str) -> str:
-    if defuzzifier == "centroid":
-        return _CENTROID
-    if defuzzifier in _PICK:
-        return _MAXIMA.replace("{pick}\n", _PICK[defuzzifier])
-    return _SETS
+                best = -np.inf
+                for i in range(R):
+                    if y[i] == top and x[i] > best:
+                        best = x[i]
+                out[r] = best
+"""
 
 
 class SampledIntegral:
@@ -260,9 +241,8 @@ class SampledIntegral:
         self.M = np.ascontiguousarray(M, dtype=float)
         self.x = np.ascontiguousarray(x, dtype=float)
         self.slot_term = np.asarray(slot_terms, dtype=np.intp)
-        self.implications = tuple(dict.fromkeys(implications))
-        self.slot_impl = np.asarray([self.implications.index(i) for i in implications],
-                                    dtype=np.intp)
+        self.slot_impl = np.asarray([TNORMS.index(i) for i in implications], dtype=np.intp)
+        self.agg = SNORMS.index(aggregation)
         R = self.M.shape[1]
         K = len(slot_terms)
         # per slot, the grid stretch where it can change the set (all of it unless the caller
@@ -270,27 +250,30 @@ class SampledIntegral:
         sup = support if support is not None else [(0, R)] * K
         self.lo = np.asarray([a for a, _ in sup], dtype=np.intp)
         self.hi = np.asarray([b for _, b in sup], dtype=np.intp)
-        self.aggregation = aggregation
-        self.defuzzifier = defuzzifier if defuzzifier in DEFUZZIFIERS else ""
+        self.dz = DEFUZZIFIERS.index(defuzzifier) if defuzzifier in DEFUZZIFIERS \
+            else len(DEFUZZIFIERS)
         self.defuzzify = defuzzify
         self.identity = np.arange(K, dtype=np.intp)
         self._no_mask = np.zeros((0, 0), dtype=bool)
+        self._no_sets = np.empty((0, 0))
 
     def __call__(self, D: Array, mask: Array | None, order: Array | None) -> Array:
-        kernel = kernel_for(self.implications, self.aggregation, self.defuzzifier)
+        f = _kernel[0] if _kernel else kernel()
         n = D.shape[0]
-        D = np.ascontiguousarray(D, dtype=float)
+        if D.dtype != np.float64 or not D.flags.c_contiguous:
+            D = np.ascontiguousarray(D, dtype=float)
         m = self._no_mask if mask is None else np.ascontiguousarray(mask, dtype=bool)
         o = self.identity if order is None else np.asarray(order, dtype=np.intp)
         out = np.empty(n)
-        if self.defuzzifier:
-            kernel(D, m, mask is not None, o, self.slot_term, self.slot_impl, self.lo, self.hi,
-                   self.M, self.x, out, np.empty((0, 0)))
+        if self.dz < len(DEFUZZIFIERS):
+            f(D, m, mask is not None, o, self.slot_term, self.slot_impl, self.lo, self.hi,
+              self.M, self.x, self.agg, self.dz, out, self._no_sets)
             return out
         Y = np.empty((min(n, SET_ROWS), self.M.shape[1]))
         for a in range(0, n, SET_ROWS):
             b = min(n, a + SET_ROWS)
-            kernel(D[a:b], m if mask is None else m[a:b], mask is not None, o, self.slot_term,
-                   self.slot_impl, self.lo, self.hi, self.M, self.x, out[a:b], Y[:b - a])
+            f(D[a:b], m if mask is None else m[a:b], mask is not None, o, self.slot_term,
+              self.slot_impl, self.lo, self.hi, self.M, self.x, self.agg, self.dz, out[a:b],
+              Y[:b - a])
             out[a:b] = self.defuzzify(self.x, Y[:b - a])
         return out

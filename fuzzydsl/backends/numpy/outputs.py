@@ -36,8 +36,10 @@ ANALYTIC_MIN_ROWS = 16  # below this, sampling the set costs fewer NumPy calls
 _CACHE_ELEMENTS = 1 << 17  # rows x grid points per slice of a batch (1 MiB of float64)
 _IMPLIED_ELEMENTS = 1 << 16  # up to this many rows x slots x points, implications at once
 #: from this many rows on, sampled sets go through the compiled kernel (:mod:`.jit`) where it
-#: applies; below, NumPy (no compile delay for a control loop's few rows)
-JIT_MIN_ROWS = 64
+#: applies: one row included (a set of K slots on a 1000-point grid is some 20 NumPy calls,
+#: one kernel call). The kernel is loaded once per process (about a second with numba's
+#: import; compiled once per machine, some ten seconds); ``FUZZYDSL_JIT=0`` turns it off.
+JIT_MIN_ROWS = 1
 
 
 @dataclass
@@ -425,6 +427,8 @@ class OutputPlan:
                 y = new if mask is None else np.where(mask[rows, cols][:, None], new, y)
         if capture is not None:
             capture[self.var.name] = (self.x, y)
+        if self.is_centroid:
+            return (y @ self.x) / _sum_reduce(y, axis=1)  # as the fast path, above
         return self.defuzzify(self.x, y)
 
     def _implied(self, D: Array) -> Array:
