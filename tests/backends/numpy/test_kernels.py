@@ -113,3 +113,51 @@ def test_every_family_kernel_equals_the_semantics(kind: str) -> None:
                 with silenced():
                     one = make(fam, [np.asarray([[v]]) for v in p], np.asarray([[hh]]))(x)
                 assert_same_bits(one, T.SHAPES[kind](x, *p, hh))
+
+
+def test_membership_table_equals_the_semantics_term_by_term() -> None:
+    """The whole table as a compiled system builds it (families, discrete terms with and
+    without a height, terms of two inputs in one group) against ``term_membership``."""
+    import fuzzydsl
+    from fuzzydsl.backends.numpy import memberships
+    from fuzzydsl.semantics.terms import term_membership
+
+    s = fuzzydsl.parse("""system t {
+  input a [0, 6] {
+    term d1 = discrete(0, 1, 1, 1, 2, 0.8, 5, 0)
+    term d2 = discrete(3, 0, 4, 1, 6, 0) height 0.6
+    term c1 = concave(0.85, 0.25)
+    term c2 = concave(5.65, 6.25)
+    term p = pi_shape(1, 2, 3, 4) height 0.9
+    term g = gaussian_product(2, 0.5, 3, 0.7)
+    term sd = sigmoid_difference(1, 8, -4, 4)
+    term r = rectangle(4, 2)
+  }
+  input b [0, 6] {
+    term c3 = concave(2, 1)
+    term p2 = pi_shape(0, 1, 5, 6)
+    term sp = sigmoid_product(1, 3, -2, 4) height 0.7
+    term r2 = rectangle(1, 3) height 0.5
+  }
+  output y [0, 1] {
+    defuzzify centroid
+    aggregate maximum
+    term t = triangle(0, 0.5, 1)
+  }
+  rules {
+    implication minimum
+  }
+}""")
+    used = [(v.name, t.name) for v in s.inputs for t in v.terms]
+    plan = memberships.build(s, used)
+    rng = np.random.default_rng(12)
+    X = np.concatenate([rng.uniform(-1, 7, (300, 2)),
+                        np.column_stack([EDGE, EDGE[::-1]]),
+                        np.asarray([[0.25, 1.0], [5.0, 3.0], [6.25, 2.0], [2.0, 5.0]])])
+    with silenced():
+        got = plan.evaluate(X)
+    for (var, name), col in plan.index.items():
+        i = s.input_names.index(var)
+        term = s.input(var).term(name) if hasattr(s.input(var), "term") else next(
+            t for t in s.input(var).terms if t.name == name)
+        assert_same_bits(got[:, col], term_membership(term, X[:, i]))
