@@ -170,7 +170,8 @@ def _psum8(a: Array, n: int) -> float:
 # sum x y / sum y (0/0 and NaN give NaN); the maxima, the points where y is its positive
 # maximum (NaN anywhere, or no positive value, gives NaN); or the sets themselves
 _KERNEL = """
-def kernel(D, mask, use_mask, order, slot_term, slot_impl, lo, hi, M, x, agg, dz, out, Y):
+def kernel(D, mask, use_mask, skip0, order, slot_term, slot_impl, lo, hi, M, x, agg, dz,
+           out, Y):
     n = D.shape[0]
     R = M.shape[1]
     y = np.empty(R)
@@ -183,6 +184,8 @@ def kernel(D, mask, use_mask, order, slot_term, slot_impl, lo, hi, M, x, agg, dz
             if use_mask and not mask[r, k]:
                 continue
             d = D[r, k]
+            if skip0 and d == 0.0:
+                continue
             a = lo[k]
             b = hi[k]
             c = slot_impl[k]
@@ -237,7 +240,8 @@ class SampledIntegral:
 
     def __init__(self, M: Array, x: Array, slot_terms: list[int], implications: list[str],
                  aggregation: str, defuzzifier: str, defuzzify: Any,
-                 support: list[tuple[int, int]] | None = None) -> None:
+                 support: list[tuple[int, int]] | None = None,
+                 skip_zero: bool = False) -> None:
         self.M = np.ascontiguousarray(M, dtype=float)
         self.x = np.ascontiguousarray(x, dtype=float)
         self.slot_term = np.asarray(slot_terms, dtype=np.intp)
@@ -253,6 +257,7 @@ class SampledIntegral:
         self.dz = DEFUZZIFIERS.index(defuzzifier) if defuzzifier in DEFUZZIFIERS \
             else len(DEFUZZIFIERS)
         self.defuzzify = defuzzify
+        self.skip_zero = skip_zero  # a slot of degree 0 changes nothing (the caller checked)
         self.identity = np.arange(K, dtype=np.intp)
         self._no_mask = np.zeros((0, 0), dtype=bool)
         self._no_sets = np.empty((0, 0))
@@ -266,14 +271,14 @@ class SampledIntegral:
         o = self.identity if order is None else np.asarray(order, dtype=np.intp)
         out = np.empty(n)
         if self.dz < len(DEFUZZIFIERS):
-            f(D, m, mask is not None, o, self.slot_term, self.slot_impl, self.lo, self.hi,
-              self.M, self.x, self.agg, self.dz, out, self._no_sets)
+            f(D, m, mask is not None, self.skip_zero, o, self.slot_term, self.slot_impl,
+              self.lo, self.hi, self.M, self.x, self.agg, self.dz, out, self._no_sets)
             return out
         Y = np.empty((min(n, SET_ROWS), self.M.shape[1]))
         for a in range(0, n, SET_ROWS):
             b = min(n, a + SET_ROWS)
-            f(D[a:b], m if mask is None else m[a:b], mask is not None, o, self.slot_term,
-              self.slot_impl, self.lo, self.hi, self.M, self.x, self.agg, self.dz, out[a:b],
-              Y[:b - a])
+            f(D[a:b], m if mask is None else m[a:b], mask is not None, self.skip_zero, o,
+              self.slot_term, self.slot_impl, self.lo, self.hi, self.M, self.x, self.agg,
+              self.dz, out[a:b], Y[:b - a])
             out[a:b] = self.defuzzify(self.x, Y[:b - a])
         return out

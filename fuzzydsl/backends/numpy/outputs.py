@@ -223,12 +223,32 @@ class OutputPlan:
                 nz = np.flatnonzero(self.M[t])  # type: ignore[index]
                 support.append((int(nz[0]), int(nz[-1]) + 1) if nz.size else (0, 0))
             return jit.SampledIntegral(self.M, self.x, terms, impls, "maximum",  # type: ignore
-                                       kind, self.defuzzify, support)
+                                       kind, self.defuzzify, support,
+                                       self._zero_degree_is_void(used, "maximum"))
         impls = [str(s.implication) for s in self.slots]
         if not jit.supports(impls, o.aggregation):
             return None
         return jit.SampledIntegral(self.M, self.x, self.slot_terms, impls,  # type: ignore
-                                   str(o.aggregation), kind, self.defuzzify)
+                                   str(o.aggregation), kind, self.defuzzify, None,
+                                   self._zero_degree_is_void(used, str(o.aggregation)))
+
+    def _zero_degree_is_void(self, used: set[int], aggregation: str) -> bool:
+        """Whether a slot of degree 0 leaves the set as it is, bit for bit, so that the kernel
+        may skip it (on a row where a compact term is 0, most slots are): the conditions of
+        :meth:`_zero_starts` (the set stays in [0, 1] from 0), and then for each implication
+        ``I(0, m) == 0`` at every tabulated membership ``m`` of the used terms and
+        ``S(v, 0) == v`` on a lattice of [0, 1] -- checked with the semantics' norms."""
+        if not self.zero_start:
+            return False
+        agg = SNORMS[aggregation].raw  # type: ignore[attr-defined]
+        m = np.unique(self.M[sorted(used)])  # type: ignore[index]
+        v = np.concatenate([np.linspace(0.0, 1.0, 257), [5e-324, 1e-300, 1 - 2**-53]])
+        with np.errstate(all="ignore"):
+            for impl in {str(s.implication) for s in self.slots}:
+                w = TNORMS[impl].raw(0.0, m)  # type: ignore[attr-defined]
+                if not np.array_equal(w, np.zeros_like(m)):
+                    return False
+            return bool(np.array_equal(agg(v, np.zeros_like(v)), v))
 
     def _zero_starts(self, used: set[int]) -> bool:
         """Whether aggregating the first triggered slot into the empty set (all 0) gives the

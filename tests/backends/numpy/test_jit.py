@@ -94,11 +94,9 @@ def test_norm_combinations_agree_with_numpy_and_reference(agg: str, impl: str,
     assert_close(s, ev.evaluate(X), reference(s, X))
 
 
-@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
 @given(st.data())
 def test_kernel_equals_numpy_on_random_systems(data: st.DataObject) -> None:
-    # random norms: each draw may compile a kernel (seconds, then cached), hence slow
     system = data.draw(systems(kind="mamdani"))
     X = tile(data.draw(input_points(system, n=24)), outputs.JIT_MIN_ROWS)
     got = fuzzydsl.compile(system).evaluate(X)
