@@ -120,30 +120,38 @@ def _module_source() -> str:
 
 
 def _module_file(source: str) -> Path | None:
-    """The kernel module written once to the cache folder (``$FUZZYDSL_CACHE``, else
-    ``$XDG_CACHE_HOME/fuzzydsl``, else ``~/.cache/fuzzydsl``), so that numba caches its machine
-    code next to it; None where that folder is not writable. The name is a hash of the source,
-    of this file and of ``norms.py`` (whose functions numba compiles into the kernel but does
-    not track) and of the numba and NumPy versions: any change gives a new module."""
+    """The kernel module written once to a cache folder (``$FUZZYDSL_CACHE``, else
+    ``$XDG_CACHE_HOME/fuzzydsl``, else ``~/.cache/fuzzydsl``; the system's temporary folder
+    where that is not writable), so that numba caches its machine code next to it; None where
+    neither is writable. The name is a hash of the source, of this file and of ``norms.py``
+    (whose functions numba compiles into the kernel but does not track) and of the numba and
+    NumPy versions: any change gives a new module."""
+    import tempfile
+
     import numba
 
     h = hashlib.sha256(source.encode())
     for f in (Path(__file__), Path(norms.__file__)):
         h.update(f.read_bytes())
     h.update(f"{numba.__version__} {np.__version__}".encode())
-    base = os.environ.get("FUZZYDSL_CACHE") or os.path.join(
+    name = f"fuzzydsl_kernel_{h.hexdigest()[:24]}.py"
+    home = os.environ.get("FUZZYDSL_CACHE") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
         "fuzzydsl")
-    path = Path(base) / "jit" / f"fuzzydsl_kernel_{h.hexdigest()[:24]}.py"
-    try:
-        if not path.exists():
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            tmp.write_text(source)
-            os.replace(tmp, path)  # atomic: concurrent processes write the same text
-    except OSError:
-        return None
-    return path
+    user = getattr(os, "getuid", lambda: "user")()
+    for base in (home, os.path.join(tempfile.gettempdir(), f"fuzzydsl-{user}")):
+        path = Path(base) / "jit" / name
+        try:
+            if not path.exists():
+                path.parent.mkdir(parents=True, exist_ok=True)
+                tmp = path.with_suffix(f".{os.getpid()}.tmp")
+                tmp.write_text(source)
+                os.replace(tmp, path)  # atomic: concurrent processes write the same text
+            if os.access(path.parent, os.W_OK):  # numba writes its cache beside the module
+                return path
+        except OSError:
+            continue
+    return None
 
 
 def _psum8(a: Array, n: int) -> float:
