@@ -102,3 +102,14 @@ def test_kernel_equals_numpy_on_random_systems(data: st.DataObject) -> None:
     got = fuzzydsl.compile(system).evaluate(X)
     assert_close(system, got, numpy_only(system).evaluate(X))
     assert_close(system, got, reference(system, X))
+
+
+def test_fuzzydsl_jit_0_keeps_every_output_in_numpy(monkeypatch: pytest.MonkeyPatch) -> None:
+    s = fuzzydsl.load(str(ROOT / "rules" / "examples" / "tipper.fz"))
+    s = replace(s, outputs=tuple(replace(o, aggregation="algebraic_sum") for o in s.outputs))
+    X = np.random.default_rng(6).uniform(0, 10, (40, 2))
+    on = fuzzydsl.compile(s)
+    monkeypatch.setenv("FUZZYDSL_JIT", "0")
+    off = fuzzydsl.compile(s)
+    assert on._outs[0].sampled is not None and off._outs[0].sampled is None
+    assert_close(s, on.evaluate(X), off.evaluate(X))
