@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from fuzzydsl.experiments.paths import TipPath
 from fuzzydsl.robot.config import RobotConfig
@@ -122,7 +123,19 @@ def run_chunk(study: Study, start: int, stop: int, trace: int | None = None,
               progress: Callable[[int], None] | None = None) -> ChunkResult:
     """Run robots ``start .. stop - 1``; ``trace``: also return that robot's time series
     (``t_s``, ``desired_mm``, ``actual_mm``); ``progress(k)``: called with the number of
-    robot-periods done since the last call."""
+    robot-periods done since the last call.
+
+    BLAS runs on one thread here, wherever the chunk runs: a multi-threaded BLAS splits a
+    product differently with the thread count, which changes the last bits, and a chunk must
+    give the same numbers in this process as on a one-thread Dask worker (measured: the
+    dual-loop RMSEs differed in the 14th digit with OpenBLAS on two threads).
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _run_chunk(study, start, stop, trace, progress)
+
+
+def _run_chunk(study: Study, start: int, stop: int, trace: int | None,
+               progress: Callable[[int], None] | None) -> ChunkResult:
     from fuzzydsl.control.flc import Feedback, Target
     from fuzzydsl.control.pcc import PccController
     from fuzzydsl.experiments.path_following import DIVERGED_MM, targets
