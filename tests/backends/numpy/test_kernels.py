@@ -71,3 +71,93 @@ def test_s_and_z_shapes_in_one_kernel_equal_the_semantics(heights: float) -> Non
     want = np.where(is_z, T.z_shape(x, S, E, h), T.s_shape(x, S, E, h))
     assert_same_bits(got, want)
     assert family("z_shape", (0.0, np.inf)) == "z_shape"
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("kind", sorted(T.SHAPES))
+def test_every_family_kernel_equals_the_semantics(kind: str) -> None:
+    """Each kind through :func:`family` and :func:`prepare` as the membership table builds
+    it: one term at a time, all terms of a family in one call on one input column, and on one
+    column per term (terms of several inputs in one group)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[2] / "semantics"))
+    from test_terms import EDGE_X, _params
+
+    rng = np.random.default_rng(11)
+    sets = _params(kind, rng, 30)
+    points = np.asarray([p for s in sets for p in s], float)
+    points = points[np.isfinite(points)]
+    x = np.concatenate([rng.uniform(-7, 7, 200), EDGE, EDGE_X, points,
+                        np.nextafter(points, -np.inf), np.nextafter(points, np.inf)])[:, None]
+    by: dict[str, list[tuple[float, ...]]] = {}
+    for p in sets:
+        by.setdefault(family(kind, p), []).append(p)
+    def make(fam: str, cols: list, heights: np.ndarray):  # noqa: ANN202
+        if fam == "spline":
+            return prepare_splines(np.full(cols[0].shape, kind == "z_shape"), *cols, heights)
+        return prepare(fam, *cols, heights)
+
+    for fam, members in by.items():
+        cols = [np.asarray([c]) for c in zip(*members, strict=True)]
+        for h in (1.0, 0.7):
+            heights = np.where(rng.random(len(members)) < 0.5, 1.0, h)[None, :]
+            want = T.SHAPES[kind](x, *cols, heights)
+            with silenced():
+                f = make(fam, cols, heights)
+                assert_same_bits(f(x), want)
+                xs = x + np.zeros((1, len(members)))  # one column per term
+                assert_same_bits(f(xs), T.SHAPES[kind](xs, *cols, heights))
+            for p, hh in zip(members, heights[0], strict=True):
+                with silenced():
+                    one = make(fam, [np.asarray([[v]]) for v in p], np.asarray([[hh]]))(x)
+                assert_same_bits(one, T.SHAPES[kind](x, *p, hh))
+
+
+def test_membership_table_equals_the_semantics_term_by_term() -> None:
+    """The whole table as a compiled system builds it (families, discrete terms with and
+    without a height, terms of two inputs in one group) against ``term_membership``."""
+    import fuzzydsl
+    from fuzzydsl.backends.numpy import memberships
+    from fuzzydsl.semantics.terms import term_membership
+
+    s = fuzzydsl.parse("""system t {
+  input a [0, 6] {
+    term d1 = discrete(0, 1, 1, 1, 2, 0.8, 5, 0)
+    term d2 = discrete(3, 0, 4, 1, 6, 0) height 0.6
+    term c1 = concave(0.85, 0.25)
+    term c2 = concave(5.65, 6.25)
+    term p = pi_shape(1, 2, 3, 4) height 0.9
+    term g = gaussian_product(2, 0.5, 3, 0.7)
+    term sd = sigmoid_difference(1, 8, -4, 4)
+    term r = rectangle(4, 2)
+  }
+  input b [0, 6] {
+    term c3 = concave(2, 1)
+    term p2 = pi_shape(0, 1, 5, 6)
+    term sp = sigmoid_product(1, 3, -2, 4) height 0.7
+    term r2 = rectangle(1, 3) height 0.5
+  }
+  output y [0, 1] {
+    defuzzify centroid
+    aggregate maximum
+    term t = triangle(0, 0.5, 1)
+  }
+  rules {
+    implication minimum
+  }
+}""")
+    used = [(v.name, t.name) for v in s.inputs for t in v.terms]
+    plan = memberships.build(s, used)
+    rng = np.random.default_rng(12)
+    X = np.concatenate([rng.uniform(-1, 7, (300, 2)),
+                        np.column_stack([EDGE, EDGE[::-1]]),
+                        np.asarray([[0.25, 1.0], [5.0, 3.0], [6.25, 2.0], [2.0, 5.0]])])
+    with silenced():
+        got = plan.evaluate(X)
+    for (var, name), col in plan.index.items():
+        i = s.input_names.index(var)
+        term = s.input(var).term(name) if hasattr(s.input(var), "term") else next(
+            t for t in s.input(var).terms if t.name == name)
+        assert_same_bits(got[:, col], term_membership(term, X[:, i]))
