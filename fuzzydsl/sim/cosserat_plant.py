@@ -31,7 +31,10 @@ position controlled); ``friction``, ``backlash``, ``misalignment``, ``tip_load``
 noise switch as in the PCC plant. A robot whose rod solve does not converge (even by load
 continuation) is *diverged*: ``plant.diverged[b]`` / ``state.diverged`` is set and its pose is
 NaN from then on (the experiments report ``diverged: true``); the other robots of the batch go
-on.
+on. Where that happens (measured on cr3 with gravity sideways): a tip mass of 0.4-0.5 kg hung
+on the straight rod at once is reached, 0.6 kg and more at once is reported diverged (cables
+going slack and taut along the load walk stall Newton on the rounded cable law), while the same
+rod loaded gradually, step by step, is followed to 0.775 kg at least.
 """
 
 from __future__ import annotations
