@@ -31,7 +31,10 @@ position controlled); ``friction``, ``backlash``, ``misalignment``, ``tip_load``
 noise switch as in the PCC plant. A robot whose rod solve does not converge (even by load
 continuation) is *diverged*: ``plant.diverged[b]`` / ``state.diverged`` is set and its pose is
 NaN from then on (the experiments report ``diverged: true``); the other robots of the batch go
-on.
+on. Where that happens (measured on cr3 with gravity sideways): a tip mass of 0.4-0.5 kg hung
+on the straight rod at once is reached, 0.6 kg and more at once is reported diverged (cables
+going slack and taut along the load walk stall Newton on the rounded cable law), while the same
+rod loaded gradually, step by step, is followed to 0.775 kg at least.
 """
 
 from __future__ import annotations
@@ -67,7 +70,8 @@ class CosseratPlant(PlantBase):
         self.models = [rod_model(r, beta=self.params.beta[b]) for b, r in enumerate(self.robots)]
         self.solvers = [RodSolver(m, consistent=False) for m in self.models]
         shapes = {(m.h.size, m.n_tendons) for m in self.models}
-        self._batched = len(shapes) == 1
+        # rod-jump terminations add unknowns the batch kernel does not carry: per robot
+        self._batched = len(shapes) == 1 and not any(m.n_jumps for m in self.models)
         if self._batched:
             self._stack()
         self.reset()
@@ -189,6 +193,9 @@ class CosseratPlant(PlantBase):
             solver._jac[True][:] = self._bjac[b]
             solver._jac_ok[True] = bool(self._bjac_ok[b])
             solver._vu[True][:] = self._bvu[b]
+            # the branch check compares with the last accepted shape: the batch kernel's
+            solver._frames[True] = self._brec[b][self.models[b].section_end_nodes,
+                                                 3:12].reshape(-1, 3, 3).copy()
             if self._last_loads is None:
                 solver._last.pop(True, None)
             else:  # the loads the warm start belongs to, for the continuation
