@@ -480,7 +480,8 @@ def _c_comment(text: str) -> str:
 
 #: helpers that call each libm function (the generated body calls them through these)
 _LIBM_HELPERS: dict[str, tuple[str, ...]] = {
-    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "spike"),
+    "exp": ("gaussian", "gaussian_product", "logistic", "sigmoid", "sigmoid_difference",
+            "spike"),
     "sqrt": ("semi_ellipse", "arc", "qroots"),
     "cos": ("cosine",),
     "pow": ("bell",),
@@ -544,6 +545,20 @@ def _drop_unused(body: list[str], members: list[str], real: str
             break
         lines = keep
     return [x for w, x in lines if w == "b"], [x for w, x in lines if w == "m"]
+
+
+def _float_ill_lines(system: ir.System) -> list[str]:
+    """The header's list of outputs float cannot hold to 1e-5 of the range, wrapped for a
+    comment (names are C identifiers, reasons our own text: nothing can close the comment)."""
+    import textwrap
+
+    from fuzzydsl.semantics.conditioning import float_ill_conditioned
+
+    lines: list[str] = []
+    for name, why in float_ill_conditioned(system).items():
+        lines += textwrap.wrap(f"{name}: {why}.", width=92, initial_indent="  ",
+                               subsequent_indent="    ")
+    return lines
 
 
 def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
@@ -625,6 +640,8 @@ def prepare(system: ir.System, real: str = "double", prefix: str | None = None,
         "body": body,
         "used": sorted(used),
         "libm": libm,
+        "float_ill": _float_ill_lines(system) if r.ctype == "float" else [],
+        "is_float": r.ctype == "float",
         "gl2": GL2,
         "max_tol": MAX_TOL,
         "neg_inf": r.lit(-math.inf),

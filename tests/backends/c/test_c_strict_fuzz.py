@@ -1,10 +1,15 @@
 """The cross-backend fuzzer for the C backend: every random system compiles under the strict
 flags (gcc and clang, double and float; the native evaluator too), and its values equal
 NumPy's on rows with NaN, +-inf, huge and subnormal inputs: double within 1e-12 of the output
-range; float is compared with NumPy on the binary32-rounded system (relative to the larger of
-the range and the value, outside the exception the float header states) and its error recorded
-in FLOAT_ERRORS, not asserted (see the note there; the examples' float agreement on such rows
-is asserted in test_c_conformance). Systems are drawn in batches that share one compiler run."""
+range (or of the value, where that is larger: linear terms at huge inputs); float equals
+NumPy on the binary32-rounded system within 1e-5 (of the larger of the range and the value),
+except where the float header states why not: degrees below binary32's normal range (per
+row), and the outputs semantics.conditioning names (discontinuous or ill-conditioned in the
+degrees; named in the failure text and the header) on the rows where they are near the jump
+or singular slope (the double reference moves by more than the tolerance when the degrees
+move by a few binary32 units); on their other rows those outputs are held to 1e-5 too. In
+double the same outputs are exempt only on rows within ~256 ulps of a jump.
+Systems are drawn in batches that share one compiler run."""
 
 from __future__ import annotations
 
@@ -18,6 +23,7 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
+from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
 from fuzzydsl.semantics.reference import ReferenceEvaluator
 from fuzzydsl.testing import systems
 
@@ -30,8 +36,6 @@ DOUBLE_TOL = 1e-12
 FLOAT_TOL = 1e-5
 #: beyond NaN/inf: far out of range, huge, subnormal in binary32, negative zero
 SPECIALS = (np.nan, np.inf, -np.inf, 1e30, -1e30, 1e-41, -1e-41, -0.0, 1e8, -1e8)
-#: the largest float error (fraction of max(range, |value|)) of each system checked
-FLOAT_ERRORS: list[float] = []
 
 
 def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
@@ -87,6 +91,25 @@ def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
         len(X), len(names))
 
 
+#: double's probe: degrees moved by 2^-44 (~256 ulps: libm's exp against NumPy's differ by
+#: an ulp or two, hedges and norms amplify that a little), flushed below double's normal range
+DOUBLE_PROBE = {"rel": 2.0 ** -44, "tiny": float(np.finfo(np.float64).tiny)}
+
+
+def near_jump(system: ir.System, X: np.ndarray, real: str = "float") -> np.ndarray:
+    """``(N, n_outputs)``: the outputs semantics.conditioning names (the float header lists
+    them) on the rows where moving the degrees by a few units of ``real``'s last place moves
+    them by more than its tolerance. In double that is a row within ulps of a jump (a drastic
+    norm of ``(1 + x) - x``, where C's and NumPy's ``exp`` differ in the last bit)."""
+    ill = float_ill_conditioned(system)
+    named = np.array([o.name in ill for o in system.outputs], dtype=bool)
+    if not named.any():
+        return np.zeros((len(X), len(named)), dtype=bool)
+    if real == "float":
+        return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
+    return named[None, :] & (degree_sensitivity(system, X, **DOUBLE_PROBE) > DOUBLE_TOL)
+
+
 def _flags(real: str) -> tuple[str, ...]:
     return STRICT + (("-Wdouble-promotion",) if real == "float" else ())
 
@@ -112,27 +135,30 @@ def _check_batch(batch: list[ir.System], tmp_path, compilers: tuple[str, ...]) -
             want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
             got = ev.evaluate(X)
             err = scaled_error(s, want, got, relative_to_value=False)
+            # relative to the larger of the range and the value itself: Takagi-Sugeno
+            # outputs far beyond their range (a linear term at an input of 1e30) carry the
+            # type's rounding of the value, which no evaluation order avoids (one ulp of
+            # 1.8e30 in double is 4e12 of a range of 70)
+            with np.errstate(invalid="ignore"):
+                big = np.maximum(1.0, np.abs(want) / np.array(
+                    [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
+            err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
+            if real == "double":
+                # a discontinuous output at a row within ulps of its jump
+                err = np.where(near_jump(s, X, "double"), 0.0, err)
             if real == "float":
-                # relative to the larger of the range and the value itself (Takagi-Sugeno
-                # outputs far beyond their range carry binary32's error of the value), and
                 # not where the header's stated exception applies
-                with np.errstate(invalid="ignore"):
-                    big = np.maximum(1.0, np.abs(want) / np.array(
-                        [max(o.maximum - o.minimum, 1e-300) for o in s.outputs]))
-                err = np.where(np.isfinite(err) & np.isfinite(big), err / big, err)
                 err = np.where(float_exempt(s, X), 0.0, err)
-                # measured (FLOAT_ERRORS), not asserted: operators that are discontinuous in
-                # the membership (drastic product/sum, nilpotent minimum, activation
-                # thresholds, maxima ties) decide differently when binary32 rounds a
-                # membership onto the edge (e.g. a bell rounding to exactly 1); one drawn
-                # system reaches 2.7e-5 of the range, one gives a number where NumPy has NaN
-                FLOAT_ERRORS.append(float(np.max(err, initial=0.0)))
-                continue
+                # outputs float cannot hold by construction (the header lists them, why), on
+                # the rows near their jump or singular slope only: elsewhere held to tol
+                err = np.where(near_jump(ref, X), 0.0, err)
             if not np.all(err <= tol):
                 i, j = np.unravel_index(int(np.argmax(err)), err.shape)
+                exempt = (f"; exempt outputs: {float_ill_conditioned(s)}" if real == "float"
+                          else "")
                 pytest.fail(f"{real}: {s.outputs[j].name} at row {X[i].tolist()}: C {got[i, j]!r}"
-                            f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)\n"
-                            + fuzzydsl.to_text(s))
+                            f" NumPy {want[i, j]!r} (error {err[i, j]:.3g} of the range)"
+                            f"{exempt}\n" + fuzzydsl.to_text(s))
 
 
 #: C exact defuzzification against NumPy's exact one (double), fraction of the range
