@@ -125,7 +125,7 @@ def run_chunk(study: Study, start: int, stop: int, trace: int | None = None,
     robot-periods done since the last call."""
     from fuzzydsl.control.flc import Feedback, Target
     from fuzzydsl.control.pcc import PccController
-    from fuzzydsl.experiments.path_following import DIVERGED_MM, targets
+    from fuzzydsl.experiments.path_following import DIVERGED_MM, start_toward, targets
 
     t_wall, t_cpu = time.perf_counter(), time.process_time()
     n = stop - start
@@ -149,7 +149,7 @@ def run_chunk(study: Study, start: int, stop: int, trace: int | None = None,
         cstate, motor = ctrl.reset(m, Target(pos_d[first], pitch_d[first], yaw_d[first]))
         ctrl.plan(cstate.q_pref[0], pos_d, pitch_d, yaw_d)
     else:
-        cstate, motor = ctrl.reset(m)
+        cstate, motor = ctrl.reset(m, start_toward(ctrl, t, pos_d))
     steps = len(t)
     scored = t >= 0.0
     sumsq = np.zeros(m)

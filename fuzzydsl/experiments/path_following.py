@@ -136,6 +136,17 @@ def targets(robot: RobotConfig, path: TipPath, lead_in_s: float, settle_s: float
     return t, pos, pitch, yaw
 
 
+def start_toward(ctrl: FuzzyController, t: np.ndarray, pos_d: np.ndarray
+                 ) -> np.ndarray | None:
+    """The point the FLC's start shape bends towards (``FuzzyController.reset``): the scored
+    target farthest from the axis, or None when ``shape_towards_path`` is off. Single runs and
+    batches (``batch_run``) start the same way."""
+    if not ctrl.settings.shape_towards_path:
+        return None
+    scored = pos_d[t >= 0.0]
+    return scored[int(np.argmax(np.hypot(scored[:, 0], scored[:, 1])))]
+
+
 def run_steps(robot: RobotConfig, path: TipPath, lead_in_s: float = 10.0,
                settle_s: float = 5.0) -> int:
     """Plant steps of one run (what a progress bar counts)."""
@@ -169,11 +180,7 @@ def run_path_following(
         cstate, motor = ctrl.reset(1, Target(pos_d[first], pitch_d[first], yaw_d[first]))
         ctrl.plan(cstate.q_pref[0], pos_d, pitch_d, yaw_d)  # the model-based IK, beforehand
     else:
-        toward = None
-        if ctrl.settings.shape_towards_path:
-            scored = pos_d[t >= 0.0]
-            toward = scored[int(np.argmax(np.hypot(scored[:, 0], scored[:, 1])))]
-        cstate, motor = ctrl.reset(1, toward)
+        cstate, motor = ctrl.reset(1, start_toward(ctrl, t, pos_d))
     n = len(t)
     # NaN where the run stopped early (a diverged plant)
     actual = np.full((n, 3), np.nan)
