@@ -391,3 +391,31 @@ def test_c_backend_study_matches_numpy_and_its_own_chunks() -> None:
     assert np.abs(c_whole["max_error_mm"] - numpy_whole["max_error_mm"]).max() < 1e-6
     assert np.array_equal(c_whole["values"], numpy_whole["values"])
 
+
+
+def test_batch_starts_the_flc_shape_like_a_single_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``run_chunk`` (the robustness study) and ``run_path_following`` start the FLC's middle
+    section bent towards the path's side (``FuzzyController.reset(..., toward_mm)``), not from
+    the YAML's δ: on a path on the −X/−Y side both start with δ5, δ6 > 0."""
+    from fuzzydsl.control.flc import FuzzyController
+    from fuzzydsl.experiments.path_following import run_path_following
+
+    starts: list[np.ndarray] = []
+    reset = FuzzyController.reset
+
+    def spy(self, batch=1, toward_mm=None):  # noqa: ANN001, ANN202
+        state, motor = reset(self, batch, toward_mm)
+        starts.append(state.ideal_mm.copy())
+        return state, motor
+
+    monkeypatch.setattr(FuzzyController, "reset", spy)
+    arc = short_path(0.3)
+    mirrored = TipPath("arc-", arc.t_s, arc.position_mm * np.array([-1.0, -3.0, 1.0]),
+                       arc.pitch_deg, arc.yaw_deg, "mirrored arc")
+    robot = load_robot(CR3, FAST)
+    run_path_following(robot, mirrored, "flc", lead_in_s=0.05, settle_s=0.0)
+    st = Study(robot, (), mirrored, "flc", 1, None, "numpy", 0.05, 0.0)
+    run_chunk(st, 0, 1)
+    single, batch = starts[0][0], starts[1][0]
+    assert single[1, 0] > 0 and single[1, 1] > 0, single
+    np.testing.assert_array_equal(batch, single)
