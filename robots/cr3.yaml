@@ -52,12 +52,17 @@ controller:
     # moves the tip ~2 mm in Z but ~20 mm in X/Y): a 5 mm Z step takes ~4 s to settle and
     # z-moving paths lag. Middle Z raised to k6 = k8 = 0.0175 (a 5 mm Z step settles in
     # ~2.6 s), base X/Y to k1 = k3 = 0.0125 so X/Y stays ahead of the Z block's cross-talk.
-    # Base Z stays small (0.003) as in the paper: raising it speeds Z further but every Z
-    # step then swings the tip sideways by up to 5 mm (the base's bend moves X/Y most).
+    # Base Z k2 = k4 = 0.005 (paper 0.003): with the Z terms yielding to the X/Y error
+    # (FlcSettings.z_yield_mm) the base's larger Z share no longer swings the tip sideways
+    # (without the yield it did, by up to 5 mm), and z-moving paths lag less. Over sensor-noise
+    # seeds 0-2, PCC plant: circle 0.129 -> 0.125 mm, dual loop 0.128 -> 0.127, random-2
+    # 0.181 -> 0.170; Cosserat plant: circle 0.133 -> 0.128, random-2 0.182 -> 0.176 (seed
+    # 0). The cost: more cable dither at a hold (z noise reaches the base, whose bend moves the
+    # tip sideways most), so a hold slips past 0.3 mm a little more often (steps, README).
     k1: 0.0125
-    k2: 0.003
+    k2: 0.005
     k3: 0.0125
-    k4: 0.003
+    k4: 0.005
     k5: 0.003
     k6: 0.0175
     k7: 0.003

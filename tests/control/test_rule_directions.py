@@ -144,7 +144,7 @@ def test_table_three_row(n: int, row: ir.TableRow) -> None:
     """Middle-section rows move Z the error's way in every category. A base row does so where
     the base bends towards the tip's side of the axis along its cable's axis; in the S shapes
     where it bends away (the base bends against the middle) the row moves Z the wrong way and
-    is outweighed (k2 = k4 = 0.003 against k6 = k8 = 0.0175): the block test below checks that."""
+    is outweighed (k2 = k4 = 0.005 against k6 = k8 = 0.0175): the block test below checks that."""
     ins, outs = cells(TABLES["position_z"], row)
     (cable,) = [v for v in ins if v in STATE_CABLE]
     section, axis = STATE_CABLE[cable]
