@@ -54,11 +54,12 @@ controller:
     # ~2.6 s), base X/Y to k1 = k3 = 0.0125 so X/Y stays ahead of the Z block's cross-talk.
     # Base Z k2 = k4 = 0.005 (paper 0.003): with the Z terms yielding to the X/Y error
     # (FlcSettings.z_yield_mm) the base's larger Z share no longer swings the tip sideways
-    # (without the yield it did, by up to 5 mm), and z-moving paths lag less. Over sensor-noise
-    # seeds 0-2, PCC plant: circle 0.129 -> 0.125 mm, dual loop 0.128 -> 0.127, random-2
-    # 0.181 -> 0.170; Cosserat plant: circle 0.133 -> 0.128, random-2 0.182 -> 0.176 (seed
-    # 0). The cost: more cable dither at a hold (z noise reaches the base, whose bend moves the
-    # tip sideways most), so a hold slips past 0.3 mm a little more often (steps, README).
+    # (without the yield it did, by up to 5 mm), and z-moving paths lag a little less. Mean
+    # over sensor-noise seeds 0-2, PCC plant: circle 0.129 -> 0.125 mm, dual loop 0.128 ->
+    # 0.127, a 3-waypoint random path (seed 2, z 4 mm) 0.181 -> 0.170; Cosserat plant: circle
+    # 0.133 -> 0.128. Other random paths change within the seed spread (+-0.02 mm). The cost:
+    # more cable dither at a hold (z noise reaches the base, whose bend moves the tip sideways
+    # most), so a hold slips past 0.3 mm a little more often (steps, README).
     k1: 0.0125
     k2: 0.005
     k3: 0.0125
