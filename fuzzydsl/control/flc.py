@@ -90,11 +90,8 @@ class FlcSettings:
     distance to the target): scaled by ``1 / (1 + (e_xy / z_yield_mm)^2)``. Moving Z bends
     base and middle, which moves the tip sideways ~4x as far as up or down; near the axis,
     where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
-    while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.7 mm
-    (0 = Eq. (8) as printed). 2 mm: with the base's Z gain k2 = k4 = 0.005 a tighter yield
-    (0.8 mm, chosen with k2 = 0.003) held Z back on paths moving X/Y and Z at once (PCC plant,
-    noise seeds 0-2: random seed 2 0.221 -> 0.202 mm, a vertical zig-zag near the axis 0.87 ->
-    0.72 mm, 5 mm steps settle in <= 2.23 s instead of 2.44 s; circle 0.125 -> 0.127 mm).
+    while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
+    the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
     """
 
     orientation_gain: float = 0.01
@@ -106,7 +103,7 @@ class FlcSettings:
     efficiency_scale_mm: float = 5.0
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
-    z_yield_mm: float = 2.0
+    z_yield_mm: float = 0.8
 
 
 @dataclass(frozen=True)
