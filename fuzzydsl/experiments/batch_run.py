@@ -138,7 +138,7 @@ def _run_chunk(study: Study, start: int, stop: int, trace: int | None,
                progress: Callable[[int], None] | None) -> ChunkResult:
     from fuzzydsl.control.flc import Feedback, Target
     from fuzzydsl.control.pcc import PccController
-    from fuzzydsl.experiments.path_following import DIVERGED_MM, targets
+    from fuzzydsl.experiments.path_following import DIVERGED_MM, start_toward, targets
 
     t_wall, t_cpu = time.perf_counter(), time.process_time()
     n = stop - start
@@ -162,7 +162,7 @@ def _run_chunk(study: Study, start: int, stop: int, trace: int | None,
         cstate, motor = ctrl.reset(m, Target(pos_d[first], pitch_d[first], yaw_d[first]))
         ctrl.plan(cstate.q_pref[0], pos_d, pitch_d, yaw_d)
     else:
-        cstate, motor = ctrl.reset(m)
+        cstate, motor = ctrl.reset(m, start_toward(ctrl, t, pos_d))
     steps = len(t)
     scored = t >= 0.0
     sumsq = np.zeros(m)
