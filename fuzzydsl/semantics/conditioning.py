@@ -107,8 +107,15 @@ class _Nudged(ReferenceEvaluator):
     """The reference evaluator with every antecedent degree (memberships, hedged, normed),
     every activation degree and every output membership on the integration grid multiplied
     by ``1 + rel * sign``, signs per ``mode``: all up, all down, or drawn per degree; degrees
-    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees below ``tiny``
-    (binary32's normal range by default) become 0 instead (a jump at 0)."""
+    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees, and values of the
+    aggregated set on the grid, below ``tiny`` (binary32's normal range by default) become 0
+    instead (a jump at 0). Modes ``snap``, ``snap_left``, ``snap_right``: degrees as they are,
+    but the values of the aggregated set within ``rel`` of its maximum all become that
+    maximum, or only the first or the last of those not equal to it does and the others
+    fall to just below it: the extremes of where the maxima methods land when rounding
+    reorders or equates near-maximal values (binary32 holds a plateau of an einstein sum
+    near 1, whose double values fall by 4e-9 per point, as equal values, and the largest of
+    maximum moves to the plateau's other end)."""
 
     def __init__(self, system: ir.System, rel: float, mode: str, seed: int = 0,
                  tiny: float = FLOAT_NORMAL) -> None:
@@ -117,7 +124,7 @@ class _Nudged(ReferenceEvaluator):
         self._rng = np.random.default_rng(seed)
 
     def _nudge(self, d: float) -> float:
-        if not np.isfinite(d) or d == 0.0:
+        if not np.isfinite(d) or d == 0.0 or self._mode.startswith("snap"):
             return d
         if self._mode == "flush":
             return 0.0 if abs(d) < self._tiny else d
@@ -133,15 +140,54 @@ class _Nudged(ReferenceEvaluator):
 
     def _on_grid(self, term: ir.Term, x: np.ndarray, r: Any) -> np.ndarray:
         # the grid memberships too: near-ties between them decide the maxima methods
-        mu = np.asarray(super()._on_grid(term, x, r), dtype=float)
-        return np.vectorize(self._nudge, otypes=[float])(mu) if mu.size else mu
+        return self._nudge_all(np.asarray(super()._on_grid(term, x, r), dtype=float))
+
+    def _nudge_all(self, mu: np.ndarray) -> np.ndarray:
+        """:meth:`_nudge` of every element (one sign drawn per element in mode random)."""
+        if not mu.size or self._mode.startswith("snap"):
+            return mu
+        if self._mode == "flush":
+            return np.where(np.abs(mu) < self._tiny, 0.0, mu)
+        sign = {"up": 1.0, "down": -1.0}.get(self._mode)
+        signs = (np.full(mu.shape, sign) if sign is not None
+                 else self._rng.choice((-1.0, 1.0), size=mu.shape))
+        with np.errstate(invalid="ignore", over="ignore"):
+            moved = mu * (1.0 + signs * self._rel)
+            moved = np.where((mu >= 0.0) & (mu <= 1.0), np.clip(moved, 0.0, 1.0), moved)
+        return np.where(np.isfinite(mu) & (mu != 0.0), moved, mu)
+
+    def _aggregated(self, y: np.ndarray) -> np.ndarray:
+        # the joined values are rounded too, and a flat norm (a sum norm near 1 compresses
+        # its inputs' differences) leaves values a few units apart that binary32 may hold
+        # equal or in either order: the maxima methods may then pick any of them
+        y = np.asarray(y, dtype=float)
+        if not y.size or not np.all(np.isfinite(y)):
+            return y
+        if self._mode == "flush":
+            return np.where(np.abs(y) < self._tiny, 0.0, y)
+        top = float(np.max(y))
+        if not self._mode.startswith("snap") or not top > 0.0:
+            return y
+        near = y >= top * (1.0 - self._rel)
+        if self._mode == "snap":
+            return np.where(near, top, y)
+        # the first or the last near-maximal point alone at the top, the others just below:
+        # not one tied with the maximum in double (a clipped plateau: min(d, 1) is d in
+        # binary32 too, its points stay tied), and nothing moves when all are such ties
+        free = np.flatnonzero(near & (y != top))
+        if not free.size:
+            return y
+        y = np.where(near, top * (1.0 - self._rel), y)
+        y[free[0 if self._mode == "snap_left" else -1]] = top
+        return y
 
 
 def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
                        draws: int = 4, tiny: float = FLOAT_NORMAL) -> np.ndarray:
     """``(N, n_outputs)``: the largest change of each output of the reference evaluation of
     rows ``X`` when every degree moves by ``rel`` (all up, all down, and ``draws`` random sign
-    patterns) or those below ``tiny`` become 0, as a fraction of the larger of
+    patterns), those below ``tiny`` become 0, or the aggregated set's values within ``rel`` of
+    its maximum are tied or ordered either way, as a fraction of the larger of
     the output's range and its value; ``inf`` where a number becomes NaN or back. Large where
     the row is near a jump or a singular slope of the output in the degrees (the outputs
     :func:`float_ill_conditioned` names), ~``rel`` times a modest factor elsewhere. With
@@ -151,7 +197,8 @@ def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
     X = np.asarray(X, dtype=float)
     base = ReferenceEvaluator(system).evaluate(X)
     width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])
-    modes = [("up", 0), ("down", 0), ("flush", 0)] + [("random", k) for k in range(draws)]
+    modes = [("up", 0), ("down", 0), ("flush", 0), ("snap", 0), ("snap_left", 0),
+             ("snap_right", 0)] + [("random", k) for k in range(draws)]
     worst = np.zeros_like(base)
     with np.errstate(invalid="ignore", over="ignore"):
         scale = np.maximum(width, np.abs(base))

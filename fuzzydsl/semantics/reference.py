@@ -202,6 +202,11 @@ class ReferenceEvaluator:
         :mod:`.conditioning`'s perturbation probe)."""
         return term_membership(term, x, r.inputs, r.values)
 
+    def _aggregated(self, y: np.ndarray) -> np.ndarray:
+        """The aggregated set on the grid after each activation is joined in (a seam for
+        :mod:`.conditioning`'s probe: rounding of the joined values decides near-ties)."""
+        return y
+
     def _grouped(self, out: ir.OutputVariable, r: _Row) -> dict[str, float]:
         """Activation degree per term name, joined with the aggregation (fuzzylite's
         ``Aggregated.grouped_terms``), in order of first activation."""
@@ -239,7 +244,8 @@ class ReferenceEvaluator:
             for a in acts:
                 if a.implication is None:
                     raise FzError(f"a rule block implying '{o.name}' has no implication", o.span)
-                y = agg(y, TNORMS[a.implication](a.degree, self._on_grid(a.term, x, r)))
+                y = self._aggregated(
+                    agg(y, TNORMS[a.implication](a.degree, self._on_grid(a.term, x, r))))
             value = _num(dz.integral(dfz.kind, dfz.grid)(x, y[None, :]))
         else:
             groups = self._grouped(o, r)

@@ -4,6 +4,8 @@ binary32-rounded system within 1e-5 of the output range, on the rows where they 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from c_support import STRICT, binary32, compile_headers, tool
@@ -126,3 +128,80 @@ def test_semi_ellipse_near_its_end_in_float(tmp_path) -> None:
         proc = compile_headers([("fz_", render_header(s, real="float", prefix="fz"))],
                                (*STRICT, "-Wdouble-promotion"), tmp_path, cc=cc)
         assert proc.returncode == 0, proc.stderr[:2000]
+
+
+#: an einstein sum of a plateau at 0.9998 with a small falling term: its derivative in the
+#: small one is 1 - 0.9998^2 ~ 4e-4, so the double values along the plateau fall by ~4e-8 per
+#: grid point, under binary32's unit (6e-8): float holds several of them equal (or in the
+#: other order) and a maximum method picks another point. degree_sensitivity once missed it
+#: (it moved the degrees and memberships, not the rounded joined values): the fuzzer's case
+#: was a largest_of_maximum 0.06 of the range off (nilpotent_minimum implication)
+FLAT_SUM = """
+system s {
+  input a [0, 1] {
+    term hi = ramp(0, 1)
+  }
+  input b [0, 1] {
+    term on = ramp(0, 1)
+  }
+  output y [0, 10] {
+    defuzzify %s resolution 21 grid linspace
+    aggregate einstein_sum
+    term flat = trapezoid(-1, 2, 8, 11)
+    term fall = ramp(10, 0)
+  }
+  rules plateau {
+    implication %s
+    if a is hi then y is flat
+  }
+  rules tail {
+    implication algebraic_product
+    if b is on then y is fall
+  }
+}
+"""
+#: rows near the tie (a plateau at 0.9998 beside a small second term), then rows away from it
+FLAT_ROWS = [[0.9998, 0.002], [0.9998, 0.001], [0.9998, 0.0005], [0.9998, 0.0002],
+             [0.6, 0.2], [0.9, 0.001], [0.9998, 0.3]]
+
+
+@pytest.mark.parametrize("imp", ["algebraic_product", "nilpotent_minimum"])
+@pytest.mark.parametrize("dfz", ["largest_of_maximum", "smallest_of_maximum",
+                                 "mean_of_maximum"])
+def test_maximum_of_a_flat_sum_in_float_is_exempt_only_near_the_tie(dfz: str, imp: str) -> None:
+    from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
+
+    s = fuzzydsl.parse(FLAT_SUM % (dfz, imp))
+    assert dfz in float_ill_conditioned(s)["y"]
+    X = np.array(FLAT_ROWS).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)[:, 0]
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)[:, 0]
+    sens = degree_sensitivity(ref, X)[:, 0]
+    off = np.abs(got - want) > 1e-5 * 10.0
+    # every float disagreement is on a row the probe finds near the tie (the fuzzer's
+    # exemption); the rows away from the tie are held to 1e-5 and are not exempt
+    assert np.all(sens[off] > 1e-5), (got, want, sens)
+    assert np.all(sens[4:] <= 1e-5) and not off[4:].any(), (got, want, sens)
+    assert np.all(sens[:4] > 1e-5), sens
+
+
+#: the fuzzer's system (test_c_strict_fuzz, slow): C float's largest_of_maximum of e2_1h1y
+#: at -70.365 where NumPy gives -74.875, on a row degree_sensitivity found 0 for
+OPEN_LOM_CASE = Path(__file__).parent / "data" / "float_lom_flat_sum.fz"
+
+
+def test_fuzzer_largest_of_maximum_case_is_near_its_tie() -> None:
+    from fuzzydsl.semantics.conditioning import degree_sensitivity
+
+    s = fuzzydsl.parse(OPEN_LOM_CASE.read_text())
+    X = np.array([[-99.68724060058594, 1e30, 69.6019058227539, -30.999643325805664]])
+    X = X.astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    j = s.output_names.index("e2_1h1y")
+    # binary32 ties the plateau's points 39..46 (double falls by 4e-9 per point there): C
+    # float's -70.365 is the largest of those; the probe now sees the row as near the tie
+    assert abs(want[0, j] - (-74.875)) < 1e-9 and abs(got[0, j] - (-70.365385)) < 1e-4
+    assert degree_sensitivity(ref, X)[0, j] > 1e-5
