@@ -10,6 +10,7 @@ NumPy kernels compute them.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 
 import numpy as np
 
@@ -34,6 +35,19 @@ def _div(a: float, b: float) -> float:
     """IEEE double division (inf/NaN instead of ZeroDivisionError), as NumPy computes it."""
     with np.errstate(all="ignore"):
         return float(np.float64(a) / np.float64(b))
+
+
+def held(term: ir.Term, is_float: bool) -> ir.Term:
+    """``term`` with its parameters and height as the header holds them: rounded to binary32
+    for float. Constants folded from them (a discrete term's slopes, ``e - s``, ``2 sd^2``)
+    must come from these, not from the doubles: next to each other at a large magnitude
+    (breakpoints 60.475 and 60.50234) their difference differs by 1e-4 relative, and the
+    folded slope would not join the rounded points the header interpolates between."""
+    if not is_float:
+        return term
+    with np.errstate(over="ignore"):
+        return replace(term, params=tuple(float(np.float32(v)) for v in term.params),
+                       height=float(np.float32(term.height)))
 
 
 class Exprs:
@@ -151,6 +165,7 @@ class Exprs:
 
     def shape(self, term: ir.Term, x: str) -> str:
         """Membership of a shape term (one that depends on the point only) at local ``x``."""
+        term = held(term, self.real.is_float)
         k, p, hgt = term.kind, [float(v) for v in term.params], float(term.height)
         L = self.lit
         h = L(hgt)
@@ -217,6 +232,7 @@ class Exprs:
 
     def inverse(self, term: ir.Term, y: str) -> str:
         """Tsukamoto value of a monotonic term at degree ``y`` (a local)."""
+        term = held(term, self.real.is_float)
         k, p, hgt = term.kind, [float(v) for v in term.params], float(term.height)
         L = self.lit
         sqrt = self.fn("sqrt")

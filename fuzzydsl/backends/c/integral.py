@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fuzzydsl.backends.c.cexpr import held
 from fuzzydsl.errors import FzError
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.names import DEFAULT_RESOLUTION
@@ -123,6 +124,7 @@ def _piece(em: _Emitter, term: ir.Term, branch: str, x: str) -> str:
     ``h (x - a) / (b - a)`` with the division by a constant done as a multiplication by its
     reciprocal (within an ulp of the division)."""
     L = em.L
+    term = held(term, em.real.is_float)
     h = float(term.height)
     p = [float(v) for v in term.params]
     if branch == "one":
@@ -198,12 +200,17 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
         s.implication in SPARSE_IMPLICATIONS for s in o.slots)
 
     mode = em.tables
-    grid_ref = sample_grid(var.minimum, var.maximum, res, kind)
+    # tables: the memberships of the terms and grid as the header holds them (binary32 for
+    # float: parameters and range rounded first, see cexpr.held), rounded to its type
+    lo, hi = (var.minimum, var.maximum) if not em.real.is_float else (
+        float(np.float32(var.minimum)), float(np.float32(var.maximum)))
+    grid_ref = sample_grid(lo, hi, res, kind)
     table_values: dict[str, np.ndarray] = {}
     for name, t in terms.items():
         if tabulated(t.kind, mode):
             with np.errstate(all="ignore"):
-                vals = np.broadcast_to(np.asarray(term_membership(t, grid_ref), dtype=float)
+                mu_ref = term_membership(held(t, em.real.is_float), grid_ref)
+                vals = np.broadcast_to(np.asarray(mu_ref, dtype=float)
                                        .reshape(-1), grid_ref.shape).copy()
             if em.real.is_float:
                 with np.errstate(all="ignore"):

@@ -205,3 +205,31 @@ def test_fuzzer_largest_of_maximum_case_is_near_its_tie() -> None:
     # float's -70.365 is the largest of those; the probe now sees the row as near the tie
     assert abs(want[0, j] - (-74.875)) < 1e-9 and abs(got[0, j] - (-70.365385)) < 1e-4
     assert degree_sensitivity(ref, X)[0, j] > 1e-5
+
+
+#: a discrete term with two breakpoints 0.027 apart at 60 (the fuzzer's case: a Takagi-Sugeno
+#: weighted average 2.6e-5 of the range off at x = 60.5): the float header held the points
+#: rounded to binary32 but the slopes folded from the doubles, which differ by 1e-4 relative
+#: (60.50234 - 60.475 is 0.02734 in double, 0.027344 between the rounded points)
+CLOSE_BREAKPOINTS = """
+system s {
+  input x [60, 60.5] {
+    term w = discrete(60.2875, 0.45, 60.475, 0.85, 60.502340918529455, 0, 60.5875, 0.55)
+  }
+  output y [0, 10] {
+    defuzzify weighted_sum weighting takagi_sugeno
+    term c = constant(100)
+  }
+  rules {
+    if x is w then y is c
+  }
+}
+"""
+
+
+def test_discrete_slopes_from_the_rounded_points_in_float() -> None:
+    s = fuzzydsl.parse(CLOSE_BREAKPOINTS)
+    X = np.array([[60.5], [60.49], [60.48], [60.3], [60.0]]).astype(np.float32).astype(float)
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.all(np.abs(got - want) <= 1e-5 * 10.0), (got, want)
