@@ -35,6 +35,10 @@ SELECTING_ACTIVATIONS = frozenset({"highest", "lowest", "threshold", "first", "l
 #: defuzzifiers that pick a point of the maximum plateau (ties between clipped terms)
 MAXIMA_DEFUZZIFIERS = frozenset(
     {"smallest_of_maximum", "largest_of_maximum", "mean_of_maximum"})
+#: the bisector picks the grid point where the cumulative area is closest to half the
+#: total: two points straddling half tie (a plateau of an odd number of points: 6/13 and
+#: 7/13), and the last bits of the sums decide
+STRADDLING_DEFUZZIFIERS = frozenset({"bisector"})
 #: Tsukamoto inverses with an unbounded derivative as the degree reaches the height
 #: (log(h/w - 1), sqrt(h - w), sqrt(1 - w^2))
 SINGULAR_INVERSES = frozenset({"sigmoid", "s_shape", "z_shape", "arc"})
@@ -88,6 +92,9 @@ def float_ill_conditioned(system: ir.System) -> dict[str, str]:
                 note(o.name, f"aggregation {o.aggregation}")
             if o.defuzzifier.kind in MAXIMA_DEFUZZIFIERS:
                 note(o.name, f"{o.defuzzifier.kind} (ties between clipped terms)")
+            if o.defuzzifier.kind in STRADDLING_DEFUZZIFIERS and o.defuzzifier.grid != "exact":
+                note(o.name, f"{o.defuzzifier.kind} (two grid points straddling half the "
+                     "area tie)")
         elif o.defuzzifier.weighting != "takagi_sugeno":
             singular = sorted({t.kind for t in o.terms if t.kind in SINGULAR_INVERSES})
             if singular:
@@ -107,15 +114,18 @@ class _Nudged(ReferenceEvaluator):
     """The reference evaluator with every antecedent degree (memberships, hedged, normed),
     every activation degree and every output membership on the integration grid multiplied
     by ``1 + rel * sign``, signs per ``mode``: all up, all down, or drawn per degree; degrees
-    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees, and values of the
-    aggregated set on the grid, below ``tiny`` (binary32's normal range by default) become 0
-    instead (a jump at 0). Modes ``snap``, ``snap_left``, ``snap_right``: degrees as they are,
-    but the values of the aggregated set within ``rel`` of its maximum all become that
-    maximum, or only the first or the last of those not equal to it does and the others
-    fall to just below it: the extremes of where the maxima methods land when rounding
-    reorders or equates near-maximal values (binary32 holds a plateau of an einstein sum
-    near 1, whose double values fall by 4e-9 per point, as equal values, and the largest of
-    maximum moves to the plateau's other end)."""
+    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees, input
+    memberships before their hedges and values of the aggregated set on the grid below
+    ``tiny`` (binary32's normal range by default) become 0 instead (a jump at 0).
+
+    Modes ``snap``, ``snap_left``, ``snap_right``: degrees as they are, but the values of the
+    aggregated set within ``rel`` of its maximum all become that maximum, or only the first
+    or the last of those not equal to it does and the others fall to just below it: the
+    extremes of where the maxima methods land when rounding reorders or equates
+    near-maximal values (binary32 holds a plateau of an einstein sum near 1, whose double
+    values fall by 4e-9 per point, as equal values, and the largest of maximum moves to the
+    plateau's other end). Modes ``lean_left``, ``lean_right``: the aggregated set tilted by
+    ``rel`` from one end to the other (a bisector's tie)."""
 
     def __init__(self, system: ir.System, rel: float, mode: str, seed: int = 0,
                  tiny: float = FLOAT_NORMAL) -> None:
@@ -124,7 +134,7 @@ class _Nudged(ReferenceEvaluator):
         self._rng = np.random.default_rng(seed)
 
     def _nudge(self, d: float) -> float:
-        if not np.isfinite(d) or d == 0.0 or self._mode.startswith("snap"):
+        if not np.isfinite(d) or d == 0.0 or self._mode.startswith(("snap", "lean")):
             return d
         if self._mode == "flush":
             return 0.0 if abs(d) < self._tiny else d
@@ -135,6 +145,12 @@ class _Nudged(ReferenceEvaluator):
     def _degree(self, node: ir.Antecedent, block: ir.RuleBlock, r: Any) -> float:
         return self._nudge(super()._degree(node, block, r))
 
+    def _membership(self, term: ir.Term, var: ir.InputVariable, r: Any) -> float:
+        # flushed before the hedges too: binary32 loses a spike's exp(-118) even where
+        # "somewhat" (its square root, 1e-26) would be a normal number
+        m = super()._membership(term, var, r)
+        return self._nudge(m) if self._mode == "flush" else m
+
     def _trigger(self, rule: ir.Rule, degree: float, block: ir.RuleBlock, r: Any) -> None:
         super()._trigger(rule, self._nudge(degree), block, r)
 
@@ -144,7 +160,7 @@ class _Nudged(ReferenceEvaluator):
 
     def _nudge_all(self, mu: np.ndarray) -> np.ndarray:
         """:meth:`_nudge` of every element (one sign drawn per element in mode random)."""
-        if not mu.size or self._mode.startswith("snap"):
+        if not mu.size or self._mode.startswith(("snap", "lean")):
             return mu
         if self._mode == "flush":
             return np.where(np.abs(mu) < self._tiny, 0.0, mu)
@@ -165,6 +181,11 @@ class _Nudged(ReferenceEvaluator):
             return y
         if self._mode == "flush":
             return np.where(np.abs(y) < self._tiny, 0.0, y)
+        if self._mode.startswith("lean"):
+            # more weight to one side, by rel from end to end: moves the cumulative area
+            # by ~rel, which decides a bisector between two points that straddle half
+            tilt = np.linspace(1.0, -1.0, y.size) * (1 if self._mode == "lean_left" else -1)
+            return y * (1.0 + self._rel * tilt)
         top = float(np.max(y))
         if not self._mode.startswith("snap") or not top > 0.0:
             return y
@@ -187,7 +208,8 @@ def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
     """``(N, n_outputs)``: the largest change of each output of the reference evaluation of
     rows ``X`` when every degree moves by ``rel`` (all up, all down, and ``draws`` random sign
     patterns), those below ``tiny`` become 0, or the aggregated set's values within ``rel`` of
-    its maximum are tied or ordered either way, as a fraction of the larger of
+    its maximum are tied or ordered either way, or the set leans by ``rel`` to one side, as a
+    fraction of the larger of
     the output's range and its value; ``inf`` where a number becomes NaN or back. Large where
     the row is near a jump or a singular slope of the output in the degrees (the outputs
     :func:`float_ill_conditioned` names), ~``rel`` times a modest factor elsewhere. With
@@ -198,7 +220,8 @@ def degree_sensitivity(system: ir.System, X: Any, rel: float = DEGREE_REL,
     base = ReferenceEvaluator(system).evaluate(X)
     width = np.array([max(o.maximum - o.minimum, 1e-300) for o in system.outputs])
     modes = [("up", 0), ("down", 0), ("flush", 0), ("snap", 0), ("snap_left", 0),
-             ("snap_right", 0)] + [("random", k) for k in range(draws)]
+             ("snap_right", 0), ("lean_left", 0), ("lean_right", 0)] + [
+        ("random", k) for k in range(draws)]
     worst = np.zeros_like(base)
     with np.errstate(invalid="ignore", over="ignore"):
         scale = np.maximum(width, np.abs(base))

@@ -181,7 +181,7 @@ class ReferenceEvaluator:
                 return _num(apply_hedges(node.hedges, np.nan))
             term = _term(var, node.term, node)
             if isinstance(var, ir.InputVariable):
-                y = _num(term_membership(term, r.values[var.name], r.inputs, r.values))
+                y = self._membership(term, var, r)
             else:
                 y = self._grouped(var, r).get(term.name, 0.0)
             return _num(apply_hedges(node.hedges, y))
@@ -196,6 +196,11 @@ class ReferenceEvaluator:
         left = self._degree(node.left, block, r)
         right = self._degree(node.right, block, r)
         return _num(f(left, right))
+
+    def _membership(self, term: ir.Term, var: ir.InputVariable, r: _Row) -> float:
+        """An input term's membership at the row's value, before hedges (a seam for
+        :mod:`.conditioning`'s probe and the float fuzzer's watch on tiny memberships)."""
+        return _num(term_membership(term, r.values[var.name], r.inputs, r.values))
 
     def _on_grid(self, term: ir.Term, x: np.ndarray, r: _Row) -> np.ndarray:
         """An output term's membership on the integration grid (a seam for

@@ -11,9 +11,10 @@
  * system's declaration order (see the index macros below). Out-of-range, NaN and infinite
  * inputs give the values the fuzzydsl reference semantics define (NaN where nothing fires).
  *
- * float (binary32) exception: activation degrees below 1.2e-38 lose precision and below
- * 1.4e-45 become 0 (a product of tiny memberships, a Gaussian or bell far outside its range,
- * chained hedges, subnormal inputs on a shoulder). Where every degree of an output is that
+ * float (binary32) exception: activation degrees, and input memberships before their hedges,
+ * below 1.2e-38 lose precision and below 1.4e-45 become 0 (a product of tiny memberships, a
+ * Gaussian, bell or spike far outside its range, chained hedges, subnormal inputs on a
+ * shoulder). Where every degree of an output is that
  * small, float gives NaN (or the output's default) or a value off by up to ~1e-3 of the range,
  * while double still has a number, decided by degrees binary32 cannot hold. Outputs far beyond
  * their range (Takagi-Sugeno terms at huge inputs) carry binary32's relative error of the

@@ -14,6 +14,8 @@ import numpy as np
 import fuzzydsl
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.ir.serialize import from_data, to_data
+from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
+from fuzzydsl.semantics.reference import ReferenceEvaluator
 
 REPO = Path(__file__).resolve().parents[3]
 SHARED = REPO / ".." / "shared" / "conformance" / "fuzzylite"
@@ -201,3 +203,75 @@ def binary32(system: ir.System) -> ir.System:
         return v
 
     return from_data(rnd(to_data(system)))
+
+
+#: double's probe: degrees moved by 2^-44 (~256 ulps: libm's exp against NumPy's differ by
+#: an ulp or two, hedges and norms amplify that a little), flushed below double's normal range
+DOUBLE_PROBE = {"rel": 2.0 ** -44, "tiny": float(np.finfo(np.float64).tiny)}
+
+
+def near_jump(system: ir.System, X: np.ndarray, real: str = "float") -> np.ndarray:
+    """``(N, n_outputs)``: the outputs semantics.conditioning names (the float header lists
+    them) on the rows where moving the degrees by a few units of ``real``'s last place moves
+    them by more than its tolerance. In double that is a row within ulps of a jump (a drastic
+    norm of ``(1 + x) - x``, where C's and NumPy's ``exp`` differ in the last bit)."""
+    ill = float_ill_conditioned(system)
+    named = np.array([o.name in ill for o in system.outputs], dtype=bool)
+    if not named.any():
+        return np.zeros((len(X), len(named)), dtype=bool)
+    if real == "float":
+        return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
+    return named[None, :] & (degree_sensitivity(system, X, **DOUBLE_PROBE) > DOUBLE_TOL)
+
+
+#: binary32's smallest normal number: degrees below it lose precision in float, and below
+#: 1.4e-45 vanish (the exception the float header states)
+FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
+
+
+class _DegreeWatch(ReferenceEvaluator):
+    """The reference evaluator, noting per row which outputs got an activation degree, or a
+    rule over an input membership (before its hedges), that binary32 cannot hold."""
+
+    def __init__(self, system: ir.System) -> None:
+        super().__init__(system)
+        self.tiny: list[set[str]] = []
+        #: (input, term) -> the outputs of the rules whose antecedents read it
+        self._reads: dict[tuple[str, str | None], set[str]] = {}
+        for rules in self._rules:
+            for rule in rules:
+                outs = {c.variable for c in rule.consequents}
+                for v, t in _propositions(rule.antecedent):
+                    self._reads.setdefault((v, t), set()).update(outs)
+
+    def step(self, row, state):  # type: ignore[no-untyped-def]
+        self.tiny.append(set())
+        return super().step(row, state)
+
+    def _membership(self, term, var, r):  # type: ignore[no-untyped-def]
+        m = super()._membership(term, var, r)
+        if 0.0 < abs(m) < FLOAT_NORMAL:
+            self.tiny[-1].update(self._reads.get((var.name, term.name), ()))
+        return m
+
+    def _trigger(self, rule, degree, block, r):  # type: ignore[no-untyped-def]
+        super()._trigger(rule, degree, block, r)
+        for out, acts in r.fuzzy.items():
+            if any(0.0 < abs(a.degree) < FLOAT_NORMAL for a in acts):
+                self.tiny[-1].add(out)
+
+
+def _propositions(a: ir.Antecedent) -> list[tuple[str, str | None]]:
+    if isinstance(a, ir.Proposition):
+        return [(a.variable, a.term)]
+    return _propositions(a.left) + _propositions(a.right)
+
+
+def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
+    """``(N, n_outputs)``: where the float header's stated exception applies (a degree below
+    binary32's normal range in double)."""
+    watch = _DegreeWatch(system)
+    watch.evaluate(X)
+    names = system.output_names
+    return np.array([[n in t for n in names] for t in watch.tiny], dtype=bool).reshape(
+        len(X), len(names))

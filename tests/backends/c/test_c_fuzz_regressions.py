@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from c_support import STRICT, binary32, compile_headers, tool
+from c_support import STRICT, binary32, compile_headers, float_exempt, near_jump, tool
 
 import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
@@ -233,3 +233,73 @@ def test_discrete_slopes_from_the_rounded_points_in_float() -> None:
     want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
     got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
     assert np.all(np.abs(got - want) <= 1e-5 * 10.0), (got, want)
+
+
+#: a spike 24 units from its centre: exp(-118) ~ 8e-52 is 0 in binary32, though "somewhat"
+#: of it (9e-26) is a normal number: float has no activation (NaN) where double has a weight
+#: of 9e-26 (the fuzzer's case: C float NaN, NumPy 48.96 after lock_range). The stated
+#: exception (memberships below binary32's normal range, before their hedges) covers it
+TINY_SPIKE = """
+system s {
+  kind takagi_sugeno
+  input a [-100, -82.9] {
+    term z = spike(-104.27759666456888, 2.0190256256765076)
+  }
+  output w [48.96, 89.26] {
+    defuzzify weighted_sum
+    lock_range true
+    term k = constant(60)
+  }
+  rules {
+    if a is somewhat z then w is k
+  }
+}
+"""
+
+
+def test_membership_below_binary32_normal_range_is_the_stated_exception() -> None:
+    s = fuzzydsl.parse(TINY_SPIKE)
+    X = np.array([[-80.51513671875], [-100.0], [-103.0]])
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    exempt = float_exempt(binary32(s), X)[:, 0]
+    assert exempt.tolist() == [True, False, False]
+    assert np.isnan(got[0, 0]) and want[0, 0] == float(np.float32(48.96))
+    assert np.allclose(got[1:], want[1:], rtol=0, atol=1e-5 * 40.3)
+
+
+#: a Gaussian degree of 5e-4 clips a triangle into a plateau of 13 grid points: the
+#: bisector's 6/13 and 7/13 of the area straddle half equally, and the last bit of C's and
+#: NumPy's exp decides between them (test_c_rule_tables drew it: one grid step off in double)
+BISECTOR_TIE = """
+system s {
+  input x [-1, 1] {
+    term g = gaussian(0, 0.3333333333333333)
+  }
+  output y [-1, 1] {
+    defuzzify bisector resolution 51
+    aggregate maximum
+    term o = triangle(-1.5, -1, -0.5)
+  }
+  rules {
+    implication minimum
+    if x is g then y is o
+  }
+}
+"""
+
+
+def test_bisector_straddling_tie_is_named_and_found() -> None:
+    from fuzzydsl.semantics.conditioning import float_ill_conditioned
+
+    s = fuzzydsl.parse(BISECTOR_TIE)
+    assert "bisector" in float_ill_conditioned(s)["y"]
+    # a plateau of 13 points (tie), then degrees that clip fewer points or a single point
+    X = np.array([[-1.2928799], [-1.2126775], [0.0], [0.3]])
+    jump = near_jump(s, X, "double")[:, 0]
+    assert jump[:2].all() and not jump[2:].any(), jump
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.allclose(got[2:], want[2:], rtol=0, atol=1e-12 * 2)
+    # off by at most the grid step on the tied rows
+    assert np.all(np.abs(got[:2] - want[:2]) <= 2.0 / 51 + 1e-12)

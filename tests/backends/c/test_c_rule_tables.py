@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from c_support import DOUBLE_TOL, FLOAT_TOL, STRICT, compile_headers, scaled_error, tool
+from c_support import DOUBLE_TOL, FLOAT_TOL, STRICT, compile_headers, near_jump, scaled_error, tool
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -28,6 +28,10 @@ def _check(system: ir.System, X: np.ndarray, real: str = "double") -> None:
     assert MARK in c.header
     ref = fuzzydsl.compile(system, sparse=False)(X)
     err = scaled_error(system, ref, c(X), relative_to_value=False)
+    if real == "double":
+        # a discontinuous output (a bisector's two straddling points) at a row within ulps
+        # of its tie: C's and NumPy's exp differ in the last bit there
+        err = np.where(near_jump(system, X, "double"), 0.0, err)
     assert err.max(initial=0.0) <= (DOUBLE_TOL if real == "double" else FLOAT_TOL)
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from c_support import STRICT, binary32, compile_headers, scaled_error, tool
+from c_support import STRICT, binary32, compile_headers, float_exempt, near_jump, scaled_error, tool
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
@@ -23,8 +23,7 @@ import fuzzydsl
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 from fuzzydsl.ir import nodes as ir
-from fuzzydsl.semantics.conditioning import degree_sensitivity, float_ill_conditioned
-from fuzzydsl.semantics.reference import ReferenceEvaluator
+from fuzzydsl.semantics.conditioning import float_ill_conditioned
 from fuzzydsl.testing import systems
 
 pytestmark = pytest.mark.skipif(tool("gcc") is None, reason="no C compiler (install gcc)")
@@ -55,59 +54,6 @@ def special_inputs(system: ir.System, n: int = 40, seed: int = 3) -> np.ndarray:
             X[r, r % k] = SPECIALS[(r // k) % len(SPECIALS)]
         X = np.vstack([X, np.repeat(np.asarray(SPECIALS)[:, None], k, axis=1)])
     return X
-
-
-#: binary32's smallest normal number: degrees below it lose precision in float, and below
-#: 1.4e-45 vanish (the exception the float header states)
-FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
-
-
-class _DegreeWatch(ReferenceEvaluator):
-    """The reference evaluator, noting per row which outputs got an activation degree
-    (or an input membership) that binary32 cannot hold."""
-
-    def __init__(self, system: ir.System) -> None:
-        super().__init__(system)
-        self.tiny: list[set[str]] = []
-
-    def step(self, row, state):  # type: ignore[no-untyped-def]
-        self.tiny.append(set())
-        return super().step(row, state)
-
-    def _trigger(self, rule, degree, block, r):  # type: ignore[no-untyped-def]
-        super()._trigger(rule, degree, block, r)
-        for out, acts in r.fuzzy.items():
-            if any(0.0 < abs(a.degree) < FLOAT_NORMAL for a in acts):
-                self.tiny[-1].add(out)
-
-
-def float_exempt(system: ir.System, X: np.ndarray) -> np.ndarray:
-    """``(N, n_outputs)``: where the float header's stated exception applies (a degree below
-    binary32's normal range in double)."""
-    watch = _DegreeWatch(system)
-    watch.evaluate(X)
-    names = system.output_names
-    return np.array([[n in t for n in names] for t in watch.tiny], dtype=bool).reshape(
-        len(X), len(names))
-
-
-#: double's probe: degrees moved by 2^-44 (~256 ulps: libm's exp against NumPy's differ by
-#: an ulp or two, hedges and norms amplify that a little), flushed below double's normal range
-DOUBLE_PROBE = {"rel": 2.0 ** -44, "tiny": float(np.finfo(np.float64).tiny)}
-
-
-def near_jump(system: ir.System, X: np.ndarray, real: str = "float") -> np.ndarray:
-    """``(N, n_outputs)``: the outputs semantics.conditioning names (the float header lists
-    them) on the rows where moving the degrees by a few units of ``real``'s last place moves
-    them by more than its tolerance. In double that is a row within ulps of a jump (a drastic
-    norm of ``(1 + x) - x``, where C's and NumPy's ``exp`` differ in the last bit)."""
-    ill = float_ill_conditioned(system)
-    named = np.array([o.name in ill for o in system.outputs], dtype=bool)
-    if not named.any():
-        return np.zeros((len(X), len(named)), dtype=bool)
-    if real == "float":
-        return named[None, :] & (degree_sensitivity(system, X) > FLOAT_TOL)
-    return named[None, :] & (degree_sensitivity(system, X, **DOUBLE_PROBE) > DOUBLE_TOL)
 
 
 def _flags(real: str) -> tuple[str, ...]:
