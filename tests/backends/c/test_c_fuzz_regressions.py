@@ -303,3 +303,42 @@ def test_bisector_straddling_tie_is_named_and_found() -> None:
     assert np.allclose(got[2:], want[2:], rtol=0, atol=1e-12 * 2)
     # off by at most the grid step on the tied rows
     assert np.all(np.abs(got[:2] - want[:2]) <= 2.0 / 51 + 1e-12)
+
+
+#: both sigmoids of the difference round to 1 in double far right of it (u = 90, v = 1808):
+#: the reference's membership is 0, the complements' difference 5e-40, which "seldom" raises
+#: to 1.6e-20 and a proportional activation to a full degree (the fuzzer's case: C double
+#: -80.06, NumPy NaN, at an input of 1e-41; in float at -25.2, 4e-18). Double C computes
+#: it as the reference does; float C uses the complements but keeps 0 below 2^-53
+FAR_SIGMOID_DIFFERENCE = """
+system s {
+  input x [-45.5, -45] {
+    term t = sigmoid_difference(-45.1968937559802, 2, 40.17180057005239, -45.0093937559802)
+  }
+  output y [-87, -72] {
+    defuzzify mean_of_maximum
+    aggregate maximum
+    term k = ramp(-72.7, -80.8)
+  }
+  rules {
+    implication minimum
+    activation proportional
+    if x is seldom t then y is k
+  }
+}
+"""
+
+
+@pytest.mark.parametrize("real", ["double", "float"])
+def test_sigmoid_difference_far_right_is_zero_as_in_the_reference(real: str) -> None:
+    s = fuzzydsl.parse(FAR_SIGMOID_DIFFERENCE)
+    X = np.array([[1e-41], [0.0], [-25.2], [-44.0], [-45.1], [-45.3]])
+    X = X.astype(np.float32).astype(float)
+    ref = binary32(s) if real == "float" else s
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    assert np.isnan(want[:3]).all() and np.isfinite(want[4:]).all()
+    got = compile_many([s], real=real, flags=DEFAULT_FLAGS)[0].evaluate(X)
+    tol = (1e-12 if real == "double" else 1e-5) * 15
+    assert np.array_equal(np.isnan(got), np.isnan(want)), (got, want)
+    ok = np.isnan(want) | (np.abs(got - want) <= tol)
+    assert ok.all(), (got, want)
