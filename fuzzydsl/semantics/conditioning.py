@@ -111,12 +111,12 @@ FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
 
 
 class _Nudged(ReferenceEvaluator):
-    """The reference evaluator with every antecedent degree (memberships, hedged, normed),
-    every activation degree and every output membership on the integration grid multiplied
-    by ``1 + rel * sign``, signs per ``mode``: all up, all down, or drawn per degree; degrees
-    in [0, 1] stay there (a jump at 1 is reached). Mode ``flush``: degrees, input
-    memberships before their hedges and values of the aggregated set on the grid below
-    ``tiny`` (binary32's normal range by default) become 0 instead (a jump at 0).
+    """The reference evaluator with every antecedent degree (memberships before and after
+    their hedges, normed), every activation degree and every output membership on the
+    integration grid multiplied by ``1 + rel * sign``, signs per ``mode``: all up, all down,
+    or drawn per degree; degrees in [0, 1] stay there (a jump at 1 is reached). Mode
+    ``flush``: degrees and values of the aggregated set on the grid below ``tiny``
+    (binary32's normal range by default) become 0 instead (a jump at 0).
 
     Modes ``snap``, ``snap_left``, ``snap_right``: degrees as they are, but the values of the
     aggregated set within ``rel`` of its maximum all become that maximum, or only the first
@@ -146,10 +146,10 @@ class _Nudged(ReferenceEvaluator):
         return self._nudge(super()._degree(node, block, r))
 
     def _membership(self, term: ir.Term, var: ir.InputVariable, r: Any) -> float:
-        # flushed before the hedges too: binary32 loses a spike's exp(-118) even where
-        # "somewhat" (its square root, 1e-26) would be a normal number
-        m = super()._membership(term, var, r)
-        return self._nudge(m) if self._mode == "flush" else m
+        # before the hedges too: "not" of a membership 6e-8 below 1 is all rounding (binary32
+        # may hold it as 1, and "lowest" then picks another rule), and binary32 loses a
+        # spike's exp(-118) even where "somewhat" of it (1e-26) would be a normal number
+        return self._nudge(super()._membership(term, var, r))
 
     def _trigger(self, rule: ir.Rule, degree: float, block: ir.RuleBlock, r: Any) -> None:
         super()._trigger(rule, self._nudge(degree), block, r)

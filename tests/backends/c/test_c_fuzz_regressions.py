@@ -342,3 +342,39 @@ def test_sigmoid_difference_far_right_is_zero_as_in_the_reference(real: str) -> 
     assert np.array_equal(np.isnan(got), np.isnan(want)), (got, want)
     ok = np.isnan(want) | (np.abs(got - want) <= tol)
     assert ok.all(), (got, want)
+
+
+#: "extremely not" of a sigmoid difference 6e-8 below 1: 1 - w is all rounding (binary32
+#: holds w as 1, so the degree is 0 in float and 6.9e-15 in double), and "lowest" picks
+#: another rule (the fuzzer's case: 0.17 of the range off). degree_sensitivity once nudged
+#: the hedged degrees only, not the memberships under the hedges
+LOWEST_OF_A_CANCELLED_NOT = """
+system s {
+  kind takagi_sugeno
+  input x [75.14533694325789, 75.64533694325789] {
+    term t = sigmoid_difference(75.02033694325789, 95.1, 36.32712851880092, 75.69533694325789)
+  }
+  output y [0, 10] {
+    defuzzify weighted_average
+    term a = constant(0)
+    term b = constant(10)
+  }
+  rules {
+    activation lowest
+    if x is extremely not t then y is a
+    if x is t then y is b with 0.5
+  }
+}
+"""
+
+
+def test_lowest_of_a_cancelled_not_is_found_near_its_tie() -> None:
+    s = fuzzydsl.parse(LOWEST_OF_A_CANCELLED_NOT)
+    X = np.array([[75.19844055175781], [75.6], [75.15]]).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    jump = near_jump(ref, X)[:, 0]
+    off = np.abs(got - want)[:, 0] > 1e-5 * 10
+    assert off[0] and jump[0], (got, want)
+    assert not off[1:].any() and not jump[1:].any(), (got, want, jump)
