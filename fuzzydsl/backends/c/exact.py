@@ -88,8 +88,11 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
         em.emit(f"{v} = {L(math.nan)}; /* no term is non-zero on the range */")
         return
     na = len(acts)
-    # the cut points one piece can have: two per quadratic (clips; pairs of branches)
-    n_cut = sum(2 for imp in aimps if imp in ("minimum", "bounded_difference"))
+    # the cut points one piece can have: two per quadratic (clips; pairs of branches). The
+    # clips are counted for every activation, products too (which have none): the helper
+    # decides by the implication code in the table at run time, and gcc, not bounding that
+    # through its loop, reads a write past the buffer into the sort (-Warray-bounds)
+    n_cut = 2 * na
     if agg == "maximum":
         nb = [2 if imp == "minimum" else 1 for imp in aimps]
         n_cut += sum(2 * nb[a] * nb[b] for a in range(na) for b in range(a + 1, na))
@@ -113,7 +116,7 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
         em.x.h("exact_quad")
     fn = em.x.h(name)
     ev, scratch = em.tmp("ev"), em.tmp("scratch")
-    em.emit(f"{R} {scratch}[{na + max(n_cut, 1)}];")
+    em.emit(f"{R} {scratch}[{na + n_cut}];")
     em.emit(f"const {R} {ev}[{len(degrees)}] = {{{', '.join(degrees)}}};")
     extra = "" if which is None else f", {which}"
     em.emit(f"{v} = {fn}({shape_t}, {tab_t}, {ev}, {scratch}{extra});")

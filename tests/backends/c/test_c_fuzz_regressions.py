@@ -378,3 +378,54 @@ def test_lowest_of_a_cancelled_not_is_found_near_its_tie() -> None:
     off = np.abs(got - want)[:, 0] > 1e-5 * 10
     assert off[0] and jump[0], (got, want)
     assert not off[1:].any() and not jump[1:].any(), (got, want, jump)
+
+
+#: an exact maximum of two product activations under a sum: the helper finds no cut points
+#: at run time, but gcc cannot bound that through the implication codes in the table and
+#: read the sort past a one-slot buffer (-Werror=array-bounds; the fuzzer's case)
+EXACT_PRODUCT_SUM = """
+system s {
+  input a [0, 1] {
+    term lo = ramp(1, 0)
+    term hi = ramp(0, 1)
+  }
+  output y [-10, 0.45] {
+    defuzzify %s exact
+    aggregate unbounded_sum
+    term cn = rectangle(-12.6125, -1.64)
+  }
+  rules {
+    implication algebraic_product
+    if a is lo then y is cn
+    if a is hi then y is cn
+  }
+}
+"""
+
+
+@pytest.mark.parametrize("dfz", ["mean_of_maximum", "largest_of_maximum", "centroid",
+                                 "bisector"])
+def test_exact_products_under_a_sum_build_strict(dfz: str, tmp_path) -> None:
+    s = fuzzydsl.parse(EXACT_PRODUCT_SUM % dfz)
+    for real in ("double", "float"):
+        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
+        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
+            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
+                                   flags, tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
+    X = np.array([[0.0], [0.3], [1.0]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.allclose(got, want, rtol=0, atol=1e-9 * 10.45, equal_nan=True), (got, want)
+
+
+def test_fuzzer_exact_products_case_builds_with_warnings_as_errors() -> None:
+    # the native evaluator, built as the strict fuzzer builds it (gcc -O2 inlines the
+    # helpers into the evaluation and then sees the out-of-bounds path)
+    s = fuzzydsl.parse((Path(__file__).parent / "data" / "exact_products_sum.fz").read_text())
+    flags = (*DEFAULT_FLAGS, *STRICT[1:-1])
+    ev = compile_many([s], real="double", flags=flags)[0]
+    X = np.array([[26.9, 88.2], [27.0, 88.0]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = ev.evaluate(X)
+    assert np.allclose(got, want, rtol=0, atol=1e-9 * 100, equal_nan=True), (got, want)
