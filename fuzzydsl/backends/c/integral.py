@@ -284,7 +284,8 @@ def emit_integral(em: _Emitter, o: _Out, v: str) -> None:
     n = {name: em.tmp(name) for name in acc}
     em.emit("{")
     em.ind += 1
-    em.emit(f"int {i};")
+    if runs:  # no run when every term is 0 on the grid: the index would be unused
+        em.emit(f"int {i};")
     if dfz.kind == "centroid":
         em.emit(f"{R} {n['num']}[8] = {{{zero}}};")
         em.emit(f"{R} {n['den']}[8] = {{{zero}}};")

@@ -429,3 +429,41 @@ def test_fuzzer_exact_products_case_builds_with_warnings_as_errors() -> None:
     want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
     got = ev.evaluate(X)
     assert np.allclose(got, want, rtol=0, atol=1e-9 * 100, equal_nan=True), (got, want)
+
+
+#: the output's only term is 0 on every grid point (a degenerate triangle left of the
+#: range): no loop over the grid is left, and its index was declared unused
+#: (-Werror=unused-variable; the fuzzer's case)
+ONLY_TERM_OUTSIDE = """
+system s {
+  input b [-100, -64.7] {
+    term a = triangle(-108.83125, -106.181875, -106.181875) height 0.197
+  }
+  output d [-90, -79.55] {
+    defuzzify %s
+    aggregate maximum
+    default -86.37
+    term a = triangle(-92.6125, -92.6125, -92.6125) height 0.685
+  }
+  rules {
+    implication minimum
+    if b is not a then d is a with 0.1
+  }
+}
+"""
+
+
+@pytest.mark.parametrize("dfz", ["centroid resolution 11", "bisector", "largest_of_maximum",
+                                 "mean_of_maximum", "smallest_of_maximum"])
+def test_only_term_outside_the_range_builds_strict(dfz: str, tmp_path) -> None:
+    s = fuzzydsl.parse(ONLY_TERM_OUTSIDE % dfz)
+    for real in ("double", "float"):
+        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
+        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
+            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
+                                   flags, tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
+    X = np.array([[-90.0], [-70.0]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
