@@ -85,6 +85,11 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
     pieces = [pc for pc in form.pieces
               if exact.active(form, pc, terms, aggregation=agg, implications=aimps)]
     if not pieces:
+        # the triggered degrees and flags are set and never read (-Wunused-but-set-variable)
+        for s in o.slots:
+            for ref in (s.degree, s.flag):
+                if ref is not None and ref.isidentifier():
+                    em.emit(f"(void){ref};")
         em.emit(f"{v} = {L(math.nan)}; /* no term is non-zero on the range */")
         return
     na = len(acts)

@@ -467,3 +467,42 @@ def test_only_term_outside_the_range_builds_strict(dfz: str, tmp_path) -> None:
     want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
     got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
     assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+
+
+#: exact defuzzification of an output whose only term lies outside its range: no piece is
+#: left, and the triggered degree and flag of a "last" activation were set and never read
+#: (-Werror=unused-but-set-variable; the fuzzer's case)
+EXACT_TERM_OUTSIDE = """
+system s {
+  input v [0, 1] {
+    term t = ramp(0, 1)
+  }
+  output y [-100, -90] {
+    defuzzify %s exact
+    aggregate maximum
+    default -91.9
+    term n = triangle(-80, -75, -70)
+  }
+  rules {
+    implication minimum
+    activation %s
+    if v is t then y is n with 0.5
+  }
+}
+"""
+
+
+@pytest.mark.parametrize("act", ["last", "general", "highest"])
+@pytest.mark.parametrize("dfz", ["centroid", "mean_of_maximum"])
+def test_exact_output_with_no_piece_builds_strict(dfz: str, act: str, tmp_path) -> None:
+    s = fuzzydsl.parse(EXACT_TERM_OUTSIDE % (dfz, act))
+    for real in ("double", "float"):
+        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
+        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
+            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
+                                   flags, tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
+    X = np.array([[0.0], [0.7]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
