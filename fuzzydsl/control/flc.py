@@ -92,6 +92,13 @@ class FlcSettings:
     where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
     while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
     the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
+    ``keep_shape_offset``: the middle section's cable state never comes closer to the singular
+    straight pose than the δ5/δ6 of the YAML (``|Δl5| >= |δ5|``, ``|Δl6| >= |δ6|``, each
+    keeping its sign: :meth:`FuzzyController.keep_shape`). Without it the straightening rules
+    (Table III, to rise: back towards zero) drive the state to ~1e-19 mm, where every middle
+    rule fires symmetrically and the section never bends again except by rounding noise of
+    the defuzzifier (the exact centroid gives exactly 0: stuck at ~1.95 mm RMSE on the
+    Cosserat plant, whose straight robot sags below the home height). False: δ only at start.
     """
 
     orientation_gain: float = 0.01
@@ -104,6 +111,7 @@ class FlcSettings:
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
     z_yield_mm: float = 0.8
+    keep_shape_offset: bool = True
 
 
 @dataclass(frozen=True)
@@ -312,4 +320,33 @@ class FuzzyController:
         out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
         v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
+        if self.settings.keep_shape_offset:
+            v = self.keep_shape(state.ideal_mm, v)
         return FlcState(v, eta), self.motor(v)
+
+    def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
+        """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero.
+
+        The paper's δ "chooses the shape at the initial state or a singularity" (III.D-3,
+        Fig. 8); the straight middle section is that singularity: there N and P of ``dl5``
+        and ``dl6`` fire equally, every middle row of Tables II and III cancels its mirror
+        row and the outputs are 0, so a state that decays into it stays there (the loop
+        leaves only by rounding noise). A component that would come closer to zero than δ is
+        put back at δ with the sign it had before the step (the shape so far; a state that
+        was exactly 0 takes the YAML's sign); a step
+        that carries it past zero by more than δ keeps its new sign (the rules changed the
+        shape). With δ = 0 nothing changes."""
+        c = self.robot.controller
+        v = after.copy()
+        for j, d in ((0, abs(c.delta5_mm)), (1, abs(c.delta6_mm))):
+            if d == 0.0:
+                continue
+            cur = v[:, 1, j]
+            near = np.abs(cur) < d
+            if near.any():
+                prev = before[:, 1, j]
+                sign = np.where(prev != 0.0, np.sign(prev),
+                                np.where(cur != 0.0, np.sign(cur),
+                                         math.copysign(1.0, (c.delta5_mm, c.delta6_mm)[j])))
+                v[:, 1, j] = np.where(near, sign * d, cur)
+        return v

@@ -170,3 +170,56 @@ def test_short_run_regulates_the_tip_on_the_full_plant() -> None:
     assert errors[0] > 8.0
     assert max(errors[-100:]) < 0.5
     assert abs(true.pitch_deg[0]) < 1.0 and abs(true.yaw_deg[0]) < 1.0
+
+
+def test_middle_state_keeps_the_shape_offset_away_from_the_singularity(
+        flc: FuzzyController) -> None:
+    """δ5/δ6 choose the shape at the start *and* at the singularity: a middle-section state
+    driven towards zero stops at |δ| with its sign; one carried past zero keeps its new sign."""
+    d5, d6 = abs(ROBOT.controller.delta5_mm), abs(ROBOT.controller.delta6_mm)
+    before = np.zeros((4, 3, 2))
+    before[:, 1] = [[-d5, -d6], [0.05, -0.03], [-d5, d6], [0.0, 0.0]]
+    after = before.copy()
+    after[:, 1] = [[-1e-19, 1e-19], [0.001, -0.5], [d5 * 3, d6 * 0.5], [0.0, 0.0]]
+    after[:, 0] = 0.3                       # base and tip are left alone
+    v = flc.keep_shape(before, after)
+    assert np.array_equal(v[:, 0], after[:, 0]) and np.array_equal(v[:, 2], after[:, 2])
+    assert np.allclose(v[0, 1], [-d5, -d6])               # decayed: back at δ, old signs
+    assert np.allclose(v[1, 1], [d5, -0.5])               # beyond δ: as the rules left it
+    assert np.allclose(v[2, 1], [d5 * 3, d6])             # crossed by more than δ: new sign
+    signs = np.sign([ROBOT.controller.delta5_mm, ROBOT.controller.delta6_mm])
+    assert np.allclose(v[3, 1], signs * [d5, d6])         # exactly straight: the YAML's δ
+
+
+@pytest.mark.parametrize("resolution", ["exact", 201])
+def test_controller_leaves_the_straight_middle_section_on_the_cosserat_plant(
+        resolution: object) -> None:
+    """Issue 15: the straight Cosserat robot sags below the home height, so at the start the
+    Z rules straighten the middle section and drive its state from δ to ~1e-19 mm, where its
+    rules cancel exactly. The exact controller stayed there (tip 1.63 mm off a target 2 mm
+    down and 7 mm out, 5 s later); the sampled one left only by rounding noise. Noise-free
+    sensor: the run is deterministic."""
+    from fuzzydsl.control.flc import FlcSettings
+    from fuzzydsl.interop import with_integration
+    from fuzzydsl.sim import Plant
+
+    robot = load_robot(ROBOT_FILE, ["plant.model=cosserat", "sensor.noise=false"])
+    system = with_integration(fuzzydsl.load(str(DEFAULT_RULES)), resolution)
+    ctrl = FuzzyController(robot, evaluator=fuzzydsl.compile(system),
+                           settings=FlcSettings(keep_shape_offset=True))
+    plant = Plant(robot, batch=1, seed=0)
+    meas, true = plant.reset()
+    goal = np.array([6.0, 4.0, 163.0])
+    state, _ = ctrl.reset(1, goal)
+    home = np.array([0.0, 0.0, robot.geometry.total_length_mm])
+    errors, middle = [], []
+    for i in range(600):
+        target = home if i < 100 else goal   # 1 s at home: where the state decayed
+        fb = Feedback(meas.tip_position_mm, meas.pitch_deg, meas.yaw_deg)
+        state, motor = ctrl.step(state, fb, Target(target))
+        meas, true = plant.step(motor[0], (i + 1) * robot.controller.period_s)
+        errors.append(float(np.linalg.norm(true.tip_position_mm[0] - target)))
+        middle.append(np.abs(state.ideal_mm[0, 1]).min())
+    assert max(errors[-100:]) < 0.1
+    assert np.abs(state.ideal_mm[0, 1]).min() > 1.0          # the middle section bent
+    assert min(middle[:100]) >= 0.99 * abs(robot.controller.delta5_mm)
