@@ -27,7 +27,8 @@ Each control period (incremental loop, feedback = tip pose only):
    the base, the tip section does not (III.C), ``kinematics.motor_from_ideal``.
 
 At start the middle section is offset by ``(δ5, δ6)`` from the singular straight pose
-(III.D-3; the YAML's ``controller.delta5_mm`` / ``delta6_mm``).
+(III.D-3; the YAML's ``controller.delta5_mm`` / ``delta6_mm``), and the loop keeps it at
+least that far from it (:meth:`FuzzyController.keep_shape`; a deviation, issue 15).
 """
 
 from __future__ import annotations
