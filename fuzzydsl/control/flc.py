@@ -100,6 +100,10 @@ class FlcSettings:
     rule fires symmetrically and the section never bends again except by rounding noise of
     the defuzzifier (the exact centroid gives exactly 0: stuck at ~1.95 mm RMSE on the
     Cosserat plant, whose straight robot sags below the home height). False: δ only at start.
+    ``singularity_mm``: the floor is ``min(|δ|, singularity_mm)``: a large δ (Fig. 8's sweep
+    picks shapes with δ5 up to 3 mm) sets the start, not a lower bound on the bend. 0.02 mm is
+    twice the half-width of the cable-state terms of ``rules/cr3/flc.fz`` (±0.01 mm): there
+    the sign is fully N or P, and it is 0.23° of middle-section bend, below the sensor noise.
     """
 
     orientation_gain: float = 0.01
@@ -113,6 +117,7 @@ class FlcSettings:
     shape_axis_mm: float = 1.0
     z_yield_mm: float = 0.8
     keep_shape_offset: bool = True
+    singularity_mm: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -326,7 +331,8 @@ class FuzzyController:
         return FlcState(v, eta), self.motor(v)
 
     def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
-        """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero.
+        """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero (each
+        at most :attr:`FlcSettings.singularity_mm`).
 
         The paper's δ "chooses the shape at the initial state or a singularity" (III.D-3,
         Fig. 8); the straight middle section is that singularity: there N and P of ``dl5``
@@ -339,7 +345,8 @@ class FuzzyController:
         shape). With δ = 0 nothing changes."""
         c = self.robot.controller
         v = after.copy()
-        for j, d in ((0, abs(c.delta5_mm)), (1, abs(c.delta6_mm))):
+        cap = self.settings.singularity_mm
+        for j, d in ((0, min(abs(c.delta5_mm), cap)), (1, min(abs(c.delta6_mm), cap))):
             if d == 0.0:
                 continue
             cur = v[:, 1, j]

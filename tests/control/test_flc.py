@@ -191,6 +191,21 @@ def test_middle_state_keeps_the_shape_offset_away_from_the_singularity(
     assert np.allclose(v[3, 1], signs * [d5, d6])         # exactly straight: the YAML's δ
 
 
+def test_a_large_shape_offset_sets_the_start_not_a_lower_bound() -> None:
+    """Fig. 8's sweep starts with δ5 up to 3 mm; the floor stays at ``singularity_mm``."""
+    from dataclasses import replace
+
+    robot = replace(ROBOT, controller=replace(ROBOT.controller, delta5_mm=-2.0, delta6_mm=0.5))
+    ctrl = FuzzyController(robot)
+    before = np.zeros((1, 3, 2))
+    before[0, 1] = [-2.0, 0.5]
+    after = before.copy()
+    after[0, 1] = [-0.5, 0.001]
+    v = ctrl.keep_shape(before, after)
+    cap = ctrl.settings.singularity_mm
+    assert np.allclose(v[0, 1], [-0.5, cap])
+
+
 @pytest.mark.parametrize("resolution", ["exact", 201])
 def test_controller_leaves_the_straight_middle_section_on_the_cosserat_plant(
         resolution: object) -> None:
