@@ -72,6 +72,10 @@ controller:
   # cable is 0.23 deg of middle-section bending at r = 5 mm: well below the sensor noise.
   # Following a path, the signs are chosen so the middle bends towards the path's far side
   # (fuzzydsl/control/README.md); these signs stand where the path keeps within 1 mm of the axis.
+  # Deviation (issue 15): the loop keeps the middle section's cable state at least this far
+  # (at most 0.02 mm, FlcSettings.singularity_mm) from the singular straight pose, with its
+  # sign, instead of only starting there: the paper's delta chooses the shape "at the initial
+  # state or a singularity", and a state that decayed to zero never left it (exact centroid).
   delta5_mm: -0.02
   delta6_mm: -0.02
 
