@@ -75,7 +75,7 @@ def full_bend(q: np.ndarray, axis: np.ndarray) -> np.ndarray:
     r2, _ = kinematics.section_transform(w01[..., 1, :], 1.0)
     m = np.einsum("...ji,...j->...i", r1 @ r2, axis)
     theta = np.arccos(np.clip(m[..., 2], -1.0, 1.0))
-    w2 = kinematics.bend_from_theta_phi(theta, np.arctan2(m[..., 1], m[..., 0]))
+    w2 = kinematics.bend_from_theta_phi(theta, kinematics.atan2(m[..., 1], m[..., 0]))
     return np.concatenate([w01, w2[..., None, :]], axis=-2)
 
 

@@ -100,6 +100,17 @@ def arc_coefficients_scalar(theta2: float) -> tuple[float, float, float, float, 
             (t * s - 2 * omc) / (theta2 * theta2))
 
 
+def atan2(y: ArrayLike, x: ArrayLike) -> Array:
+    """``np.arctan2`` on contiguous copies of its arguments.
+
+    NumPy's AVX-512 arctan2 and its scalar loop differ in the last bit, and which of the two a
+    strided argument (``m[..., 1]``) gets varies from call to call with the heap (measured: the
+    PCC baseline's plan differed between identical runs, so a Monte-Carlo chunk did). Contiguous
+    arguments always take the same loop.
+    """
+    return np.arctan2(np.ascontiguousarray(y, dtype=float), np.ascontiguousarray(x, dtype=float))
+
+
 # --------------------------------------------------------------------------- configuration
 def bend_from_theta_phi(theta: ArrayLike, phi: ArrayLike) -> Array:
     r"""Bend vector :math:`w = \theta(\cos\varphi, \sin\varphi)`, shape ``(..., 2)``."""
@@ -112,7 +123,7 @@ def theta_phi_from_bend(w: ArrayLike) -> tuple[Array, Array]:
     r"""``(theta, phi)`` of bend vectors, :math:`\varphi \in [0, 2\pi)` (0 when straight)."""
     w = np.asarray(w, dtype=float)
     theta = np.hypot(w[..., 0], w[..., 1])
-    phi = np.mod(np.arctan2(w[..., 1], w[..., 0]), 2 * np.pi)
+    phi = np.mod(atan2(w[..., 1], w[..., 0]), 2 * np.pi)
     return theta, phi
 
 
@@ -204,9 +215,9 @@ def pitch_yaw_roll(rotation: ArrayLike) -> tuple[Array, Array, Array]:
     """
     r = np.asarray(rotation, dtype=float)
     nx, ny, nz = r[..., 0, 2], r[..., 1, 2], r[..., 2, 2]
-    yaw = np.arctan2(nx, nz)
-    pitch = np.arctan2(-ny, np.hypot(nx, nz))
-    roll = np.arctan2(r[..., 1, 0], r[..., 1, 1])
+    yaw = atan2(nx, nz)
+    pitch = atan2(-ny, np.hypot(nx, nz))
+    roll = atan2(r[..., 1, 0], r[..., 1, 1])
     return pitch, yaw, roll
 
 
@@ -299,7 +310,7 @@ def section_angles_from_cables(lengths: ArrayLike, radius: float) -> tuple[Array
     lengths = np.asarray(lengths, dtype=float)
     dx = lengths[..., 2] - lengths[..., 0]
     dy = lengths[..., 3] - lengths[..., 1]
-    return np.hypot(dx, dy) / (2 * radius), np.mod(np.arctan2(dy, dx), 2 * np.pi)
+    return np.hypot(dx, dy) / (2 * radius), np.mod(atan2(dy, dx), 2 * np.pi)
 
 
 def motor_from_ideal(
@@ -359,7 +370,7 @@ def pcc_inverse(section_ends: ArrayLike) -> tuple[Array, Array]:
     for s in range(n):
         q = np.einsum("...ji,...j->...i", rot_acc, ends[..., s, :] - start)
         rho = np.hypot(q[..., 0], q[..., 1])
-        theta = 2 * np.arctan2(rho, q[..., 2])
+        theta = 2 * atan2(rho, q[..., 2])
         scale = np.where(rho > 0, theta / np.where(rho > 0, rho, 1.0), 0.0)
         w[..., s, 0] = q[..., 0] * scale
         w[..., s, 1] = q[..., 1] * scale
@@ -381,7 +392,7 @@ def upright_tip_bend(w: ArrayLike) -> Array:
     r2, _ = section_transform(w[..., 1, :], 1.0)
     n = np.einsum("...ji,...j->...i", r1 @ r2, np.array([0.0, 0.0, 1.0]))
     theta = np.arccos(np.clip(n[..., 2], -1.0, 1.0))
-    phi = np.arctan2(n[..., 1], n[..., 0])
+    phi = atan2(n[..., 1], n[..., 0])
     return bend_from_theta_phi(theta, phi)
 
 

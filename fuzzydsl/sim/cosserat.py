@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fuzzydsl.robot import kinematics
 from fuzzydsl.robot.rod_config import RodConfig, RodRobotConfig
 from fuzzydsl.sim import cosserat_kernel as ker
 
@@ -437,6 +438,6 @@ def section_bend(rotations: Array, section_end_nodes: NDArray[np.intp]) -> Array
     starts = np.concatenate([np.broadcast_to(np.eye(3), ends[..., :1, :, :].shape),
                              ends[..., :-1, :, :]], axis=-3)
     z = np.einsum("...ji,...j->...i", starts, ends[..., :, 2])   # end z-axis in start frame
-    theta = np.arctan2(np.hypot(z[..., 0], z[..., 1]), z[..., 2])
-    phi = np.arctan2(z[..., 1], z[..., 0])
+    theta = kinematics.atan2(np.hypot(z[..., 0], z[..., 1]), z[..., 2])
+    phi = kinematics.atan2(z[..., 1], z[..., 0])
     return np.stack([theta * np.cos(phi), theta * np.sin(phi)], axis=-1)

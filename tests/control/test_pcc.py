@@ -75,3 +75,24 @@ def test_short_run_tracks_on_the_full_plant() -> None:
     assert not res.metrics["diverged"]
     assert res.metrics["rmse_mm"] < 1.0
     assert res.error_mm[0] < 1.0  # already on the path at its start
+
+
+def test_plan_gives_the_same_numbers_on_every_call() -> None:
+    # NumPy's AVX-512 arctan2 and its scalar loop differ in the last bit, and which one a
+    # strided argument got varied with the heap: the same plan differed between calls (and so
+    # did a Monte-Carlo chunk). Churn the heap between calls; every plan must be identical.
+    from fuzzydsl.experiments.paths import dual_loop
+    from fuzzydsl.experiments.path_following import targets
+
+    _, pos, pitch, yaw = targets(ROBOT, dual_loop(), 1.0, 0.3)
+    pos, pitch, yaw = pos[:251], pitch[:251], yaw[:251]
+    ctrl = PccController(ROBOT)
+    first = ctrl.plan(np.array(ctrl.settings.seed_bend_rad), pos, pitch, yaw)
+    rng = np.random.default_rng(0)
+    heap = []
+    for _ in range(40):
+        heap.append(np.empty(int(rng.integers(1, 20000))))
+        if len(heap) > 20:
+            heap.pop(int(rng.integers(0, 20)))
+        again = ctrl.plan(np.array(ctrl.settings.seed_bend_rad), pos, pitch, yaw)
+        assert np.array_equal(again, first)
