@@ -81,8 +81,8 @@ def test_plan_gives_the_same_numbers_on_every_call() -> None:
     # NumPy's AVX-512 arctan2 and its scalar loop differ in the last bit, and which one a
     # strided argument got varied with the heap: the same plan differed between calls (and so
     # did a Monte-Carlo chunk). Churn the heap between calls; every plan must be identical.
-    from fuzzydsl.experiments.paths import dual_loop
     from fuzzydsl.experiments.path_following import targets
+    from fuzzydsl.experiments.paths import dual_loop
 
     _, pos, pitch, yaw = targets(ROBOT, dual_loop(), 1.0, 0.3)
     pos, pitch, yaw = pos[:251], pitch[:251], yaw[:251]
