@@ -27,7 +27,8 @@ Each control period (incremental loop, feedback = tip pose only):
    the base, the tip section does not (III.C), ``kinematics.motor_from_ideal``.
 
 At start the middle section is offset by ``(δ5, δ6)`` from the singular straight pose
-(III.D-3; the YAML's ``controller.delta5_mm`` / ``delta6_mm``).
+(III.D-3; the YAML's ``controller.delta5_mm`` / ``delta6_mm``), and the loop keeps it at
+least that far from it (:meth:`FuzzyController.keep_shape`; a deviation, issue 15).
 """
 
 from __future__ import annotations
@@ -92,6 +93,17 @@ class FlcSettings:
     where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
     while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
     the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
+    ``keep_shape_offset``: the middle section's cable state never comes closer to the singular
+    straight pose than the δ5/δ6 of the YAML (``|Δl5| >= |δ5|``, ``|Δl6| >= |δ6|``, each
+    keeping its sign: :meth:`FuzzyController.keep_shape`). Without it the straightening rules
+    (Table III, to rise: back towards zero) drive the state to ~1e-19 mm, where every middle
+    rule fires symmetrically and the section never bends again except by rounding noise of
+    the defuzzifier (the exact centroid gives exactly 0: stuck at ~1.95 mm RMSE on the
+    Cosserat plant, whose straight robot sags below the home height). False: δ only at start.
+    ``singularity_mm``: the floor is ``min(|δ|, singularity_mm)``: a large δ (Fig. 8's sweep
+    picks shapes with δ5 up to 3 mm) sets the start, not a lower bound on the bend. 0.02 mm is
+    twice the half-width of the cable-state terms of ``rules/cr3/flc.fz`` (±0.01 mm): there
+    the sign is fully N or P, and it is 0.23° of middle-section bend, below the sensor noise.
     """
 
     orientation_gain: float = 0.01
@@ -104,6 +116,8 @@ class FlcSettings:
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
     z_yield_mm: float = 0.8
+    keep_shape_offset: bool = True
+    singularity_mm: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -312,4 +326,35 @@ class FuzzyController:
         out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
         v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
+        if self.settings.keep_shape_offset:
+            v = self.keep_shape(state.ideal_mm, v)
         return FlcState(v, eta), self.motor(v)
+
+    def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
+        """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero (each
+        at most :attr:`FlcSettings.singularity_mm`).
+
+        The paper's δ "chooses the shape at the initial state or a singularity" (III.D-3,
+        Fig. 8); the straight middle section is that singularity: there N and P of ``dl5``
+        and ``dl6`` fire equally, every middle row of Tables II and III cancels its mirror
+        row and the outputs are 0, so a state that decays into it stays there (the loop
+        leaves only by rounding noise). A component that would come closer to zero than δ is
+        put back at δ with the sign it had before the step (the shape so far; a state that
+        was exactly 0 takes the YAML's sign); a step
+        that carries it past zero by more than δ keeps its new sign (the rules changed the
+        shape). With δ = 0 nothing changes."""
+        c = self.robot.controller
+        v = after.copy()
+        cap = self.settings.singularity_mm
+        for j, d in ((0, min(abs(c.delta5_mm), cap)), (1, min(abs(c.delta6_mm), cap))):
+            if d == 0.0:
+                continue
+            cur = v[:, 1, j]
+            near = np.abs(cur) < d
+            if near.any():
+                prev = before[:, 1, j]
+                sign = np.where(prev != 0.0, np.sign(prev),
+                                np.where(cur != 0.0, np.sign(cur),
+                                         math.copysign(1.0, (c.delta5_mm, c.delta6_mm)[j])))
+                v[:, 1, j] = np.where(near, sign * d, cur)
+        return v
