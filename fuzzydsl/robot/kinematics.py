@@ -108,7 +108,7 @@ def atan2(y: ArrayLike, x: ArrayLike) -> Array:
     PCC baseline's plan differed between identical runs, so a Monte-Carlo chunk did). Contiguous
     arguments always take the same loop.
     """
-    return np.arctan2(np.ascontiguousarray(y, dtype=float), np.ascontiguousarray(x, dtype=float))
+    return np.arctan2(np.array(y, dtype=float, order="C"), np.array(x, dtype=float, order="C"))
 
 
 # --------------------------------------------------------------------------- configuration

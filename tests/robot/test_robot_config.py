@@ -30,10 +30,11 @@ def test_cr3_holds_the_papers_values() -> None:
     assert geo.outer_diameter_mm == 12.7
     assert len(geo.sections) == 3
     g = robot.controller.gains
-    # paper: k1 = k3 = k6 = k8 = 0.01; raised for Z tracking (issue 11, documented in
-    # robots/cr3.yaml and rules/cr3/flc.fz): base X/Y 0.0125, middle Z 0.0175
+    # paper: k1 = k3 = k6 = k8 = 0.01 and k2 = k4 = k5 = k7 = 0.003; raised for Z tracking
+    # (issue 11, documented in robots/cr3.yaml and rules/cr3/flc.fz): base X/Y 0.0125, middle
+    # Z 0.0175, base Z 0.005
     assert (g.k1, g.k3, g.k6, g.k8) == (0.0125, 0.0125, 0.0175, 0.0175)
-    assert (g.k2, g.k4, g.k5, g.k7) == (0.003, 0.003, 0.003, 0.003)
+    assert (g.k2, g.k4, g.k5, g.k7) == (0.005, 0.005, 0.003, 0.003)
     assert robot.controller.delta5_mm < 0 and robot.controller.delta6_mm < 0
     assert robot.sensor.position_noise_mm == 0.15
     assert robot.plant.tip_load.disturbance_mass_kg == 0.1
