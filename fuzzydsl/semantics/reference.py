@@ -181,7 +181,7 @@ class ReferenceEvaluator:
                 return _num(apply_hedges(node.hedges, np.nan))
             term = _term(var, node.term, node)
             if isinstance(var, ir.InputVariable):
-                y = _num(term_membership(term, r.values[var.name], r.inputs, r.values))
+                y = self._membership(term, var, r)
             else:
                 y = self._grouped(var, r).get(term.name, 0.0)
             return _num(apply_hedges(node.hedges, y))
@@ -197,10 +197,20 @@ class ReferenceEvaluator:
         right = self._degree(node.right, block, r)
         return _num(f(left, right))
 
+    def _membership(self, term: ir.Term, var: ir.InputVariable, r: _Row) -> float:
+        """An input term's membership at the row's value, before hedges (a seam for
+        :mod:`.conditioning`'s probe and the float fuzzer's watch on tiny memberships)."""
+        return _num(term_membership(term, r.values[var.name], r.inputs, r.values))
+
     def _on_grid(self, term: ir.Term, x: np.ndarray, r: _Row) -> np.ndarray:
         """An output term's membership on the integration grid (a seam for
         :mod:`.conditioning`'s perturbation probe)."""
         return term_membership(term, x, r.inputs, r.values)
+
+    def _aggregated(self, y: np.ndarray) -> np.ndarray:
+        """The aggregated set on the grid after each activation is joined in (a seam for
+        :mod:`.conditioning`'s probe: rounding of the joined values decides near-ties)."""
+        return y
 
     def _grouped(self, out: ir.OutputVariable, r: _Row) -> dict[str, float]:
         """Activation degree per term name, joined with the aggregation (fuzzylite's
@@ -239,7 +249,8 @@ class ReferenceEvaluator:
             for a in acts:
                 if a.implication is None:
                     raise FzError(f"a rule block implying '{o.name}' has no implication", o.span)
-                y = agg(y, TNORMS[a.implication](a.degree, self._on_grid(a.term, x, r)))
+                y = self._aggregated(
+                    agg(y, TNORMS[a.implication](a.degree, self._on_grid(a.term, x, r))))
             value = _num(dz.integral(dfz.kind, dfz.grid)(x, y[None, :]))
         else:
             groups = self._grouped(o, r)
