@@ -506,3 +506,54 @@ def test_exact_output_with_no_piece_builds_strict(dfz: str, act: str, tmp_path) 
     want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
     got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
     assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+
+
+#: a hamacher_sum of 1 and a degree 2e-4 below 1 is exactly 1, but the quotient form
+#: (a + b - 2ab) / (1 - ab) divides two differences of ~2e-4 that binary32 rounds by ~1e-7:
+#: the degree came out 1 + 2.7e-4 (the fuzzer's case: a weighted average 2.6e-5 of the
+#: range off, under 'highest' / 'first', but on no tie: the probe rightly found none).
+#: 'general' here: nothing is exempt, every row is held to float's tolerance
+HAMACHER_SUM_NEAR_ONE = """
+system s {
+  kind takagi_sugeno
+  input x [0, 10] {
+    term hi = ramp(0, 0.1)
+    term lo = ramp(0, 10)
+  }
+  output y [0, 10] {
+    defuzzify weighted_average
+    term c = constant(10)
+    term d = constant(0)
+  }
+  rules {
+    or hamacher_sum
+    if x is hi or x is not very lo then y is c
+    if x is hi then y is d
+  }
+}
+"""
+
+
+def test_hamacher_sum_near_one_in_float() -> None:
+    s = fuzzydsl.parse(HAMACHER_SUM_NEAR_ONE)
+    X = np.linspace(0.1, 0.5, 41)[:, None].astype(np.float32).astype(float)
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    # the 'or' is 1 (both weights 1); double's quotient keeps it to ~1e-12
+    assert np.all(np.abs(want - 5.0) <= 1e-9), want
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.all(np.abs(got - want) <= 1e-5 * 10), np.max(np.abs(got - want))
+
+
+#: the fuzzer's system (issue 15, slow run 9) on the row where C float was off
+FUZZ_RUN9_ROW = [2.007479429244995, 15.933598518371582, 14.039871215820312]
+
+
+def test_fuzzer_hamacher_sum_case_in_float() -> None:
+    s = fuzzydsl.parse((Path(__file__).parent / "data" / "hamacher_sum_run9.fz").read_text())
+    X = np.array([FUZZ_RUN9_ROW])
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    width = s.outputs[0].maximum - s.outputs[0].minimum
+    assert not near_jump(ref, X).any() and not float_exempt(s, X).any()
+    assert np.all(np.abs(got - want) <= 1e-5 * width), (got, want)
