@@ -11,10 +11,27 @@ import pytest
 from c_support import STRICT, binary32, compile_headers, float_exempt, near_jump, tool
 
 import fuzzydsl
+from fuzzydsl import ir
 from fuzzydsl.backends.c.build import DEFAULT_FLAGS, compile_many
 from fuzzydsl.backends.c.render import render_header
 
 pytestmark = pytest.mark.skipif(tool("gcc") is None, reason="no C compiler (install gcc)")
+
+
+def _assert_builds_strict_and_matches(s: ir.System, X: np.ndarray, tmp_path: Path,
+                                      atol: float = 1e-9) -> None:
+    """``s``'s header builds with the strict flags in double and float with every compiler
+    here, and the native double build equals NumPy on ``X`` within ``atol``."""
+    for real in ("double", "float"):
+        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
+        header = [("fz_", render_header(s, real=real, prefix="fz"))]
+        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
+            proc = compile_headers(header, flags, tmp_path, cc=cc)
+            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.allclose(got, want, rtol=0, atol=atol, equal_nan=True), (got, want)
+
 
 #: both sigmoids of the difference are within 1e-9 of 1 at x = 8 (u = 26, v = 22): the
 #: membership ~2.8e-10 is a binary32 normal number, but 1 - (1 - 2.8e-10) is 0 in binary32,
@@ -81,17 +98,7 @@ system s {
 def test_output_term_outside_its_range_builds_strict(dfz: str, act: str, imp: str,
                                                      tmp_path) -> None:
     s = fuzzydsl.parse(OUTSIDE_TERM % {"dfz": dfz, "act": act, "imp": imp})
-    ccs = [cc for cc in ("gcc", "clang") if tool(cc)]
-    for real in ("double", "float"):
-        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
-        headers = [("fz_", render_header(s, real=real, prefix="fz"))]
-        for cc in ccs:
-            proc = compile_headers(headers, flags, tmp_path, cc=cc)
-            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
-    X = np.array([[0.0], [0.3], [1.0]])
-    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
-    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
-    assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+    _assert_builds_strict_and_matches(s, np.array([[0.0], [0.3], [1.0]]), tmp_path)
 
 
 #: a semi-ellipse 1.5e-4 inside its end (r = 0.21): r^2 - (x - c)^2 cancelled in binary32 to
@@ -407,16 +414,8 @@ system s {
                                  "bisector"])
 def test_exact_products_under_a_sum_build_strict(dfz: str, tmp_path) -> None:
     s = fuzzydsl.parse(EXACT_PRODUCT_SUM % dfz)
-    for real in ("double", "float"):
-        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
-        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
-            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
-                                   flags, tmp_path, cc=cc)
-            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
-    X = np.array([[0.0], [0.3], [1.0]])
-    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
-    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
-    assert np.allclose(got, want, rtol=0, atol=1e-9 * 10.45, equal_nan=True), (got, want)
+    _assert_builds_strict_and_matches(s, np.array([[0.0], [0.3], [1.0]]), tmp_path,
+                                      atol=1e-9 * 10.45)
 
 
 def test_fuzzer_exact_products_case_builds_with_warnings_as_errors() -> None:
@@ -457,16 +456,7 @@ system s {
                                  "mean_of_maximum", "smallest_of_maximum"])
 def test_only_term_outside_the_range_builds_strict(dfz: str, tmp_path) -> None:
     s = fuzzydsl.parse(ONLY_TERM_OUTSIDE % dfz)
-    for real in ("double", "float"):
-        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
-        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
-            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
-                                   flags, tmp_path, cc=cc)
-            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
-    X = np.array([[-90.0], [-70.0]])
-    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
-    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
-    assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+    _assert_builds_strict_and_matches(s, np.array([[-90.0], [-70.0]]), tmp_path)
 
 
 #: exact defuzzification of an output whose only term lies outside its range: no piece is
@@ -496,16 +486,7 @@ system s {
 @pytest.mark.parametrize("dfz", ["centroid", "mean_of_maximum"])
 def test_exact_output_with_no_piece_builds_strict(dfz: str, act: str, tmp_path) -> None:
     s = fuzzydsl.parse(EXACT_TERM_OUTSIDE % (dfz, act))
-    for real in ("double", "float"):
-        flags = STRICT + (("-Wdouble-promotion",) if real == "float" else ())
-        for cc in [cc for cc in ("gcc", "clang") if tool(cc)]:
-            proc = compile_headers([("fz_", render_header(s, real=real, prefix="fz"))],
-                                   flags, tmp_path, cc=cc)
-            assert proc.returncode == 0, f"{cc} {real}:\n{proc.stderr[:2000]}"
-    X = np.array([[0.0], [0.7]])
-    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
-    got = compile_many([s], real="double", flags=DEFAULT_FLAGS)[0].evaluate(X)
-    assert np.allclose(got, want, rtol=0, atol=1e-9, equal_nan=True), (got, want)
+    _assert_builds_strict_and_matches(s, np.array([[0.0], [0.7]]), tmp_path)
 
 
 #: a hamacher_sum of 1 and a degree 2e-4 below 1 is exactly 1, but the quotient form

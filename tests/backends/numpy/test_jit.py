@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from test_fused import assert_close  # the same tolerance: BACKEND_RTOL of each output's range
 
 import fuzzydsl
 from fuzzydsl.backends.numpy import NumpyEvaluator, jit, outputs
 from fuzzydsl.ir import nodes as ir
 from fuzzydsl.semantics import norms
 from fuzzydsl.semantics.reference import evaluate as reference
-from fuzzydsl.settings import BACKEND_RTOL
 from fuzzydsl.testing import input_points, systems
 
 numba = pytest.importorskip("numba")
@@ -42,13 +42,6 @@ def numpy_only(system: ir.System) -> NumpyEvaluator:
     for op in ev._outs:
         op.sampled = None
     return ev
-
-
-def assert_close(system: ir.System, got: np.ndarray, want: np.ndarray) -> None:
-    width = np.array([o.maximum - o.minimum for o in system.outputs])
-    np.testing.assert_array_equal(np.isnan(got), np.isnan(want))
-    diff = np.abs(np.nan_to_num(got) - np.nan_to_num(want))
-    assert (diff <= BACKEND_RTOL * width).all(), diff.max()
 
 
 def tile(X: np.ndarray, n: int) -> np.ndarray:
