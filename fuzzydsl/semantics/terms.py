@@ -20,6 +20,17 @@ import numpy as np
 
 from fuzzydsl.semantics._quiet import quiet
 
+try:  # np.interp's compiled core, without its Python checks (np.interp calls it for real
+    # points, so the numbers are the same); a control loop's one row pays the wrapper more
+    # than the work
+    from numpy.core.multiarray import interp as _interp
+except ImportError:  # pragma: no cover - NumPy 2 moved it
+    try:
+        from numpy._core.multiarray import interp as _interp
+    except ImportError:
+        def _interp(x: Any, xp: Any, fp: Any, left: None, right: None) -> Any:
+            return np.interp(x, xp, fp, left, right)
+
 Array = np.ndarray
 AL = Any  # anything np.asarray accepts
 
@@ -105,7 +116,7 @@ def discrete(x: AL, xs: AL, ys: AL, height: AL = 1.0) -> Array:
     :math:`\mu(x) = h \cdot \mathrm{interp}(x; xs, ys)`, constant beyond the end points
     (``numpy.interp``).
     """
-    return height * np.interp(np.asarray(x, dtype=float), xs, ys)
+    return height * _interp(np.asarray(x, dtype=float), xs, ys, None, None)
 
 
 @quiet

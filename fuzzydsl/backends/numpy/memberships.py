@@ -21,14 +21,6 @@ from fuzzydsl.semantics.terms import SHAPES, discrete, discrete_points, term_mem
 from .kernels import family, prepare, prepare_splines
 
 Array = np.ndarray
-try:  # np.interp's compiled core, without its Python checks (the same numbers: np.interp calls
-    # it for real points); a control loop's one row pays the wrapper more than the work
-    from numpy.core.multiarray import interp as _interp
-except ImportError:  # pragma: no cover - NumPy 2 moved it
-    try:
-        from numpy._core.multiarray import interp as _interp
-    except ImportError:
-        _interp = None
 
 
 @dataclass
@@ -65,13 +57,7 @@ class MembershipPlan:
             scope = env() if env is not None else {}
             for s in self.singles:
                 x = X[:, s.input]
-                if s.points is not None and _interp is not None:
-                    # discrete.raw, its points split once: height * interp(x, xs, ys), and
-                    # 1.0 * y == y
-                    y = _interp(x, *s.points, None, None)
-                    if s.term.height != 1.0:
-                        y = s.term.height * y
-                elif s.points is not None:
+                if s.points is not None:  # discrete, with its points split once
                     y = discrete.raw(x, *s.points, s.term.height)
                 else:
                     y = np.broadcast_to(term_membership(s.term, x, X, scope), (X.shape[0],))
