@@ -93,6 +93,18 @@ class FlcSettings:
     where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
     while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
     the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
+    ``z_boost``: a *persistent* Z error speeds Eq. (8)'s Z terms up by this factor (1 = as
+    printed); where the bend ``b = |(Δl1, Δl2, Δl5, Δl6)|`` (the controller's own cable state)
+    is below ``z_boost_bend_mm`` by up to twice as much again (``x min(2, bend_mm / b)``).
+    Near the straight pose the tip's height changes only with the square of the bends, so a z
+    rate needs a bend rate ∝ 1/bend, which Eq. (8)'s cap (k x 0.71 per period) does not give:
+    a vertical zig-zag near the axis lagged 1-2.4 mm. "Persistent": the boost ramps in as the
+    Z error *filtered* over ``z_boost_filter_s`` (the 0.15 mm sensor noise averaged down to
+    ~0.03 mm) grows from ``z_boost_error_mm[0]`` to ``[1]``; a hold's noise stays below it, so
+    the loop's noise gain at a hold is Eq. (8)'s (a larger k6 = k8 amplified the noise where
+    the bends are large and cost the circle). The boost also yields to the X/Y error like the
+    Z terms, more sharply (``z_boost_yield_mm``): a faster Z bends base and middle faster and
+    swung the tip sideways at the start of a descent from near straight.
     ``keep_shape_offset``: the middle section's cable state never comes closer to the singular
     straight pose than the δ5/δ6 of the YAML (``|Δl5| >= |δ5|``, ``|Δl6| >= |δ6|``, each
     keeping its sign: :meth:`FuzzyController.keep_shape`). Without it the straightening rules
@@ -116,6 +128,11 @@ class FlcSettings:
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
     z_yield_mm: float = 0.8
+    z_boost: float = 4.0
+    z_boost_bend_mm: float = 3.0
+    z_boost_error_mm: tuple[float, float] = (0.1, 0.3)
+    z_boost_filter_s: float = 0.1
+    z_boost_yield_mm: float = 0.4
     keep_shape_offset: bool = True
     singularity_mm: float = 0.02
 
@@ -123,11 +140,12 @@ class FlcSettings:
 @dataclass(frozen=True)
 class FlcState:
     """The controller's memory: ideal displacements ``(B, 3, 2)`` (mm) of base, middle, tip,
-    and the estimated ratio of actual to commanded bending ``(B,)`` (None: not estimated yet,
-    taken as 1)."""
+    the estimated ratio of actual to commanded bending ``(B,)`` (None: not estimated yet,
+    taken as 1) and the filtered Z error ``(B,)`` mm of the Z boost (None: none yet)."""
 
     ideal_mm: np.ndarray
     efficiency: np.ndarray | None = None
+    z_error_mm: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -248,16 +266,48 @@ class FuzzyController:
             y = np.where(np.isnan(y), 0.0, y)
         return y
 
-    def increments(self, outputs: np.ndarray, xy_error_mm: np.ndarray | None = None
-                   ) -> np.ndarray:
+    def increments(self, outputs: np.ndarray, xy_error_mm: np.ndarray | None = None,
+                   z_factor: np.ndarray | None = None) -> np.ndarray:
         """Eq. (8): ideal-displacement increments ``(B, 3, 2)`` mm from outputs ``(B, 10)``;
         with ``xy_error_mm`` ``(B,)`` and ``z_yield_mm`` > 0 the Z outputs are scaled by
-        ``1 / (1 + (e_xy / z_yield)^2)`` (see :class:`FlcSettings`)."""
+        ``1 / (1 + (e_xy / z_yield)^2)`` (see :class:`FlcSettings`), and by ``z_factor``
+        ``(B,)`` (the Z boost, :meth:`z_boost`) when given."""
         y0 = self.settings.z_yield_mm
+        scale = None
         if xy_error_mm is not None and y0 > 0:
+            scale = 1.0 / (1.0 + (np.asarray(xy_error_mm) / y0) ** 2)
+        if z_factor is not None:
+            scale = np.asarray(z_factor) if scale is None else scale * np.asarray(z_factor)
+        if scale is not None:
             outputs = outputs.copy()
-            outputs[:, 4:8] /= (1.0 + (np.asarray(xy_error_mm) / y0) ** 2)[:, None]
+            outputs[:, 4:8] *= np.reshape(scale, (-1, 1))
         return (outputs @ self._gain.T).reshape(-1, 3, 2)
+
+    def z_boost(self, state: FlcState, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The Z boost's factor ``(B,)`` (>= 1) on Eq. (8)'s Z terms and the new filtered Z
+        error ``(B,)`` mm, from the state and the inputs ``x`` (:meth:`inputs`).
+
+        The factor is ``1 + (g - 1) r``: ``g = z_boost x min(2, max(1, z_boost_bend_mm / b))``
+        with ``b`` the bend as the controller knows it (its cable state), ``r`` the ramp from
+        0 to 1 as the filtered ``|e_z|`` crosses ``z_boost_error_mm``, divided by
+        ``1 + (e_xy / z_boost_yield_mm)^2`` (see :class:`FlcSettings`)."""
+        s = self.settings
+        ez = x[:, 2]
+        prev = state.z_error_mm
+        if prev is None or s.z_boost_filter_s <= 0:
+            filt = ez.copy()
+        else:
+            dt = self.robot.controller.period_s
+            filt = prev + dt / (s.z_boost_filter_s + dt) * (ez - prev)
+        if s.z_boost <= 1.0:
+            return np.ones_like(ez), filt
+        bend = np.sqrt((state.ideal_mm[:, :2] ** 2).sum((1, 2)))
+        near = np.clip(s.z_boost_bend_mm / np.maximum(bend, 1e-9), 1.0, 2.0)
+        lo, hi = s.z_boost_error_mm
+        ramp = np.clip((np.abs(filt) - lo) / (hi - lo), 0.0, 1.0)
+        if s.z_boost_yield_mm > 0:
+            ramp = ramp / (1.0 + (np.hypot(x[:, 0], x[:, 1]) / s.z_boost_yield_mm) ** 2)
+        return 1.0 + (s.z_boost * near - 1.0) * ramp, filt
 
     def own_bends(self, v: np.ndarray) -> np.ndarray:
         """Each section's own commanded bend ``(B, 3, 2)`` rad from ideal displacements: the
@@ -325,10 +375,12 @@ class FuzzyController:
         x = self.inputs(state, fb, target)
         out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
-        v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
+        boost, ez = self.z_boost(state, x)
+        v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1]), boost),
+                       eta)
         if self.settings.keep_shape_offset:
             v = self.keep_shape(state.ideal_mm, v)
-        return FlcState(v, eta), self.motor(v)
+        return FlcState(v, eta, ez), self.motor(v)
 
     def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
         """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero (each
