@@ -60,6 +60,8 @@ controller:
     # 0.133 -> 0.128. Other random paths change within the seed spread (+-0.02 mm). The cost:
     # more cable dither at a hold (z noise reaches the base, whose bend moves the tip sideways
     # most), so a hold slips past 0.3 mm a little more often (steps, README).
+    # The Z terms' rate near the straight pose (where z moves with the bends squared) is not
+    # raised here but on a persistent Z error only: FlcSettings.z_boost (control/README.md).
     k1: 0.0125
     k2: 0.005
     k3: 0.0125

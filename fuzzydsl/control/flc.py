@@ -16,7 +16,8 @@ Each control period (incremental loop, feedback = tip pose only):
              \Delta L_6 = k_7\Delta l_6 + k_8\Delta l_{z6},
 
    and the tip section's orientation outputs are scaled by ``k9 = k10`` (the paper gives none;
-   :attr:`FlcSettings.orientation_gain`);
+   :attr:`FlcSettings.orientation_gain`); the Z terms yield to the X/Y error and speed up on
+   a persistent Z error (:meth:`FuzzyController.z_boost`; deviations, issue 11);
 4. the increments are added to the ideal displacements (antagonists ``Δl3 = −Δl1`` ... follow
    from the ideal-to-actual mapping, Eq. 5), each section's *actual* bend is kept within its
    physical limit (the commanded bend within the limit divided by the ratio of actual to
