@@ -105,7 +105,9 @@ class FlcSettings:
     the loop's noise gain at a hold is Eq. (8)'s (a larger k6 = k8 amplified the noise where
     the bends are large and cost the circle). The boost also yields to the X/Y error like the
     Z terms, more sharply (``z_boost_yield_mm``): a faster Z bends base and middle faster and
-    swung the tip sideways at the start of a descent from near straight.
+    swung the tip sideways at the start of a descent from near straight. Within
+    ``z_boost_headroom`` (a fraction) of base's or middle's bending limit the boost fades out:
+    there a Z error is the workspace's edge, not lag.
     ``keep_shape_offset``: the middle section's cable state never comes closer to the singular
     straight pose than the δ5/δ6 of the YAML (``|Δl5| >= |δ5|``, ``|Δl6| >= |δ6|``, each
     keeping its sign: :meth:`FuzzyController.keep_shape`). Without it the straightening rules
@@ -134,6 +136,7 @@ class FlcSettings:
     z_boost_error_mm: tuple[float, float] = (0.1, 0.3)
     z_boost_filter_s: float = 0.1
     z_boost_yield_mm: float = 0.4
+    z_boost_headroom: float = 0.2
     keep_shape_offset: bool = True
     singularity_mm: float = 0.02
 
@@ -308,6 +311,14 @@ class FuzzyController:
         ramp = np.clip((np.abs(filt) - lo) / (hi - lo), 0.0, 1.0)
         if s.z_boost_yield_mm > 0:
             ramp = ramp / (1.0 + (np.hypot(x[:, 0], x[:, 1]) / s.z_boost_yield_mm) ** 2)
+        # at a bending limit the Z error is the workspace's edge, not lag: boosting it only
+        # drives the other section harder and swings the tip sideways (a limit cycle at the
+        # low edge); the boost fades out over the last z_boost_headroom of base's or middle's
+        if s.z_boost_headroom > 0:
+            eta = 1.0 if state.efficiency is None else state.efficiency
+            lim = self._limit_mm[None, :2] / np.reshape(eta, (-1, 1))
+            used = np.sqrt((state.ideal_mm[:, :2] ** 2).sum(-1)) / lim        # (B, 2)
+            ramp = ramp * np.clip((1.0 - used.max(-1)) / s.z_boost_headroom, 0.0, 1.0)
         return 1.0 + (s.z_boost * near - 1.0) * ramp, filt
 
     def own_bends(self, v: np.ndarray) -> np.ndarray:

@@ -43,7 +43,7 @@ def test_a_persistent_z_error_raises_the_z_rate_cap_most_near_straight(
         flc: FuzzyController) -> None:
     s = flc.settings
     assert s.z_boost > 1.0
-    far, _ = flc.z_boost(state_with(2 * s.z_boost_bend_mm, 1.0), inputs(1.0))
+    far, _ = flc.z_boost(state_with(1.5 * s.z_boost_bend_mm, 1.0), inputs(1.0))
     near, _ = flc.z_boost(state_with(0.25 * s.z_boost_bend_mm, 1.0), inputs(1.0))
     assert far[0] == pytest.approx(s.z_boost)
     assert near[0] == pytest.approx(2.0 * s.z_boost)
@@ -104,3 +104,22 @@ def test_a_near_axis_descent_tracks() -> None:
     plain, boosted = rmse.values()
     # measured: 0.27-0.28 mm boosted, 0.85-0.86 mm without (noise seeds 1, 2)
     assert boosted < 0.35 and boosted < 0.5 * plain
+
+
+def test_the_boost_fades_out_at_a_bending_limit(flc: FuzzyController) -> None:
+    """At the limit a Z error is the workspace's edge, not lag: no boost there (it drove the
+    base harder and swung the tip sideways at the low edge of the workspace)."""
+    lim = flc._limit_mm[1]
+    room = flc.settings.z_boost_headroom
+    assert room > 0
+
+    def factor(used: float) -> float:
+        v = np.zeros((1, 3, 2))
+        v[0, 0, 0] = 2.0                      # the base bent, well within its limit
+        v[0, 1, 0] = -used * lim              # the middle at this fraction of its limit
+        f, _ = flc.z_boost(FlcState(v, np.ones(1), np.array([1.0])), inputs(1.0))
+        return float(f[0])
+
+    assert factor(0.5) == pytest.approx(flc.settings.z_boost)
+    assert 1.0 < factor(1.0 - room / 2) < factor(0.5)
+    assert factor(1.0) == 1.0
