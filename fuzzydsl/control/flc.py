@@ -16,7 +16,8 @@ Each control period (incremental loop, feedback = tip pose only):
              \Delta L_6 = k_7\Delta l_6 + k_8\Delta l_{z6},
 
    and the tip section's orientation outputs are scaled by ``k9 = k10`` (the paper gives none;
-   :attr:`FlcSettings.orientation_gain`);
+   :attr:`FlcSettings.orientation_gain`); the Z terms yield to the X/Y error and speed up on
+   a persistent Z error (:meth:`FuzzyController.z_boost`; deviations, issue 11);
 4. the increments are added to the ideal displacements (antagonists ``Δl3 = −Δl1`` ... follow
    from the ideal-to-actual mapping, Eq. 5), each section's *actual* bend is kept within its
    physical limit (the commanded bend within the limit divided by the ratio of actual to
@@ -93,6 +94,20 @@ class FlcSettings:
     where Z needs large bends, a 5 mm Z step at full Z speed swung the tip 1.6 mm off its line
     while the X/Y cables took up their backlash. Yielding, the swing stays below ~0.5 mm and
     the step settles in ~2.3 s instead of ~2.1 s (0 = Eq. (8) as printed).
+    ``z_boost``: a *persistent* Z error speeds Eq. (8)'s Z terms up by this factor (1 = as
+    printed); where the bend ``b = |(Δl1, Δl2, Δl5, Δl6)|`` (the controller's own cable state)
+    is below ``z_boost_bend_mm`` by up to twice as much again (``x min(2, bend_mm / b)``).
+    Near the straight pose the tip's height changes only with the square of the bends, so a z
+    rate needs a bend rate ∝ 1/bend, which Eq. (8)'s cap (k x 0.71 per period) does not give:
+    a vertical zig-zag near the axis lagged 1-2.4 mm. "Persistent": the boost ramps in as the
+    Z error *filtered* over ``z_boost_filter_s`` (the 0.15 mm sensor noise averaged down to
+    ~0.03 mm) grows from ``z_boost_error_mm[0]`` to ``[1]``; a hold's noise stays below it, so
+    the loop's noise gain at a hold is Eq. (8)'s (a larger k6 = k8 amplified the noise where
+    the bends are large and cost the circle). The boost also yields to the X/Y error like the
+    Z terms, more sharply (``z_boost_yield_mm``): a faster Z bends base and middle faster and
+    swung the tip sideways at the start of a descent from near straight. Within
+    ``z_boost_headroom`` (a fraction) of base's or middle's bending limit the boost fades out:
+    there a Z error is the workspace's edge, not lag.
     ``keep_shape_offset``: the middle section's cable state never comes closer to the singular
     straight pose than the δ5/δ6 of the YAML (``|Δl5| >= |δ5|``, ``|Δl6| >= |δ6|``, each
     keeping its sign: :meth:`FuzzyController.keep_shape`). Without it the straightening rules
@@ -116,6 +131,12 @@ class FlcSettings:
     shape_towards_path: bool = True
     shape_axis_mm: float = 1.0
     z_yield_mm: float = 0.8
+    z_boost: float = 4.0
+    z_boost_bend_mm: float = 3.0
+    z_boost_error_mm: tuple[float, float] = (0.1, 0.3)
+    z_boost_filter_s: float = 0.1
+    z_boost_yield_mm: float = 0.4
+    z_boost_headroom: float = 0.2
     keep_shape_offset: bool = True
     singularity_mm: float = 0.02
 
@@ -123,11 +144,12 @@ class FlcSettings:
 @dataclass(frozen=True)
 class FlcState:
     """The controller's memory: ideal displacements ``(B, 3, 2)`` (mm) of base, middle, tip,
-    and the estimated ratio of actual to commanded bending ``(B,)`` (None: not estimated yet,
-    taken as 1)."""
+    the estimated ratio of actual to commanded bending ``(B,)`` (None: not estimated yet,
+    taken as 1) and the filtered Z error ``(B,)`` mm of the Z boost (None: none yet)."""
 
     ideal_mm: np.ndarray
     efficiency: np.ndarray | None = None
+    z_error_mm: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -248,16 +270,56 @@ class FuzzyController:
             y = np.where(np.isnan(y), 0.0, y)
         return y
 
-    def increments(self, outputs: np.ndarray, xy_error_mm: np.ndarray | None = None
-                   ) -> np.ndarray:
+    def increments(self, outputs: np.ndarray, xy_error_mm: np.ndarray | None = None,
+                   z_factor: np.ndarray | None = None) -> np.ndarray:
         """Eq. (8): ideal-displacement increments ``(B, 3, 2)`` mm from outputs ``(B, 10)``;
         with ``xy_error_mm`` ``(B,)`` and ``z_yield_mm`` > 0 the Z outputs are scaled by
-        ``1 / (1 + (e_xy / z_yield)^2)`` (see :class:`FlcSettings`)."""
+        ``1 / (1 + (e_xy / z_yield)^2)`` (see :class:`FlcSettings`), and by ``z_factor``
+        ``(B,)`` (the Z boost, :meth:`z_boost`) when given."""
         y0 = self.settings.z_yield_mm
+        scale = None
         if xy_error_mm is not None and y0 > 0:
+            scale = 1.0 / (1.0 + (np.asarray(xy_error_mm) / y0) ** 2)
+        if z_factor is not None:
+            scale = np.asarray(z_factor) if scale is None else scale * np.asarray(z_factor)
+        if scale is not None:
             outputs = outputs.copy()
-            outputs[:, 4:8] /= (1.0 + (np.asarray(xy_error_mm) / y0) ** 2)[:, None]
+            outputs[:, 4:8] *= np.reshape(scale, (-1, 1))
         return (outputs @ self._gain.T).reshape(-1, 3, 2)
+
+    def z_boost(self, state: FlcState, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The Z boost's factor ``(B,)`` (>= 1) on Eq. (8)'s Z terms and the new filtered Z
+        error ``(B,)`` mm, from the state and the inputs ``x`` (:meth:`inputs`).
+
+        The factor is ``1 + (g - 1) r``: ``g = z_boost x min(2, max(1, z_boost_bend_mm / b))``
+        with ``b`` the bend as the controller knows it (its cable state), ``r`` the ramp from
+        0 to 1 as the filtered ``|e_z|`` crosses ``z_boost_error_mm``, divided by
+        ``1 + (e_xy / z_boost_yield_mm)^2`` (see :class:`FlcSettings`)."""
+        s = self.settings
+        ez = x[:, 2]
+        prev = state.z_error_mm
+        if prev is None or s.z_boost_filter_s <= 0:
+            filt = ez.copy()
+        else:
+            dt = self.robot.controller.period_s
+            filt = prev + dt / (s.z_boost_filter_s + dt) * (ez - prev)
+        if s.z_boost <= 1.0:
+            return np.ones_like(ez), filt
+        bend = np.sqrt((state.ideal_mm[:, :2] ** 2).sum((1, 2)))
+        near = np.clip(s.z_boost_bend_mm / np.maximum(bend, 1e-9), 1.0, 2.0)
+        lo, hi = s.z_boost_error_mm
+        ramp = np.clip((np.abs(filt) - lo) / (hi - lo), 0.0, 1.0)
+        if s.z_boost_yield_mm > 0:
+            ramp = ramp / (1.0 + (np.hypot(x[:, 0], x[:, 1]) / s.z_boost_yield_mm) ** 2)
+        # at a bending limit the Z error is the workspace's edge, not lag: boosting it only
+        # drives the other section harder and swings the tip sideways (a limit cycle at the
+        # low edge); the boost fades out over the last z_boost_headroom of base's or middle's
+        if s.z_boost_headroom > 0:
+            eta = 1.0 if state.efficiency is None else state.efficiency
+            lim = self._limit_mm[None, :2] / np.reshape(eta, (-1, 1))
+            used = np.sqrt((state.ideal_mm[:, :2] ** 2).sum(-1)) / lim        # (B, 2)
+            ramp = ramp * np.clip((1.0 - used.max(-1)) / s.z_boost_headroom, 0.0, 1.0)
+        return 1.0 + (s.z_boost * near - 1.0) * ramp, filt
 
     def own_bends(self, v: np.ndarray) -> np.ndarray:
         """Each section's own commanded bend ``(B, 3, 2)`` rad from ideal displacements: the
@@ -325,10 +387,12 @@ class FuzzyController:
         x = self.inputs(state, fb, target)
         out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
-        v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
+        boost, ez = self.z_boost(state, x)
+        v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1]), boost),
+                       eta)
         if self.settings.keep_shape_offset:
             v = self.keep_shape(state.ideal_mm, v)
-        return FlcState(v, eta), self.motor(v)
+        return FlcState(v, eta, ez), self.motor(v)
 
     def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
         """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero (each
