@@ -40,6 +40,13 @@ from typing import Any
 
 import numpy as np
 
+from fuzzydsl.control.measure import (
+    AlphaBetaFilter,
+    FilterState,
+    HoldGate,
+    HoldState,
+    RegressionFilter,
+)
 from fuzzydsl.robot import kinematics
 from fuzzydsl.robot.config import RobotConfig
 
@@ -104,6 +111,29 @@ class FlcSettings:
     picks shapes with δ5 up to 3 mm) sets the start, not a lower bound on the bend. 0.02 mm is
     twice the half-width of the cable-state terms of ``rules/cr3/flc.fz`` (±0.01 mm): there
     the sign is fully N or P, and it is 0.23° of middle-section bend, below the sensor noise.
+
+    The measurement side (issue 11; a deviation: the paper feeds the raw pose; figures in
+    ``fuzzydsl/control/README.md``, "The measured pose"). Sensor-side only, no robot model:
+    ``tip_filter``: the measured tip position (and with ``filter_orientation`` pitch and yaw)
+    goes through ``alpha-beta`` (:class:`~fuzzydsl.control.measure.AlphaBetaFilter` with
+    ``tip_filter_alpha``/``tip_filter_beta``; beta = 0, the default, is the exponential
+    average ``y += alpha (z - y)``: a time constant of one period at alpha = 0.5, white-noise
+    variance x alpha / (2 - alpha) = 1/3), ``regression`` (the line through the last
+    ``tip_filter_samples``, no lag on a ramp) or ``none`` (the raw pose, as in the paper).
+    At small errors the loop corrects about half an error per period, so without a filter
+    nearly all of the noise reaches the cables; with beta > 0 or the regression filter (both
+    lag-free on ramps, but they amplify the noise near the loop's crossover) the circle got
+    worse (0.123 -> 0.13-0.15 mm), the exponential average improved every path.
+    ``hold_enter_mm`` (> 0 turns it on) .. ``hold_gain``: the hold gate
+    (:class:`~fuzzydsl.control.measure.HoldGate`): once the target has not moved for
+    ``hold_after_s`` and the error averaged with weight ``hold_smoothing`` per period (~0.2 s)
+    is within ``hold_enter_mm`` and ``hold_enter_deg``, the errors fed to the rules are scaled
+    by ``hold_gain`` until that average leaves ``hold_leave_mm`` / ``hold_leave_deg`` or the
+    target moves. At a hold the noise otherwise keeps the cables dithering in the plant's
+    friction dead band, which on the Cosserat plant builds up and releases: the tip slipped
+    past 0.3 mm seconds after settling. A gain of 0 (cables frozen) cost the next motion the
+    whole dead band (a circle started from the hold: 0.41 mm RMS over its first second, 0.21
+    without the gate); 0.3 keeps a little dither and the start as without the gate.
     """
 
     orientation_gain: float = 0.01
@@ -118,6 +148,18 @@ class FlcSettings:
     z_yield_mm: float = 0.8
     keep_shape_offset: bool = True
     singularity_mm: float = 0.02
+    tip_filter: str = "alpha-beta"
+    tip_filter_samples: int = 8
+    tip_filter_alpha: float = 0.5
+    tip_filter_beta: float = 0.0
+    filter_orientation: bool = False
+    hold_enter_mm: float = 0.1
+    hold_leave_mm: float = 0.2
+    hold_enter_deg: float = 0.3
+    hold_leave_deg: float = 0.6
+    hold_after_s: float = 0.5
+    hold_smoothing: float = 0.05
+    hold_gain: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -128,6 +170,8 @@ class FlcState:
 
     ideal_mm: np.ndarray
     efficiency: np.ndarray | None = None
+    measure: FilterState | None = None
+    hold: HoldState | None = None
 
 
 @dataclass(frozen=True)
@@ -200,6 +244,24 @@ class FuzzyController:
         # period then costs one small product instead of the per-section mapping)
         basis = np.eye(6).reshape(6, 3, 2)
         self._motor_matrix = kinematics.motor_from_ideal(basis, robot).T.copy()
+        st = self.settings
+        self._filter: RegressionFilter | AlphaBetaFilter | None
+        if st.tip_filter == "none":
+            self._filter = None
+        elif st.tip_filter == "regression":
+            self._filter = RegressionFilter(st.tip_filter_samples)
+        elif st.tip_filter == "alpha-beta":
+            self._filter = AlphaBetaFilter(st.tip_filter_alpha, st.tip_filter_beta)
+        else:
+            from fuzzydsl.errors import FzError
+
+            raise FzError(f"unknown tip filter '{st.tip_filter}'",
+                          hint="use none, regression or alpha-beta")
+        self._gate = (HoldGate(st.hold_enter_mm, st.hold_leave_mm, st.hold_enter_deg,
+                               st.hold_leave_deg,
+                               int(round(st.hold_after_s / robot.controller.period_s)),
+                               st.hold_smoothing, st.hold_gain)
+                      if st.hold_enter_mm > 0 else None)
 
     # ----------------------------------------------------------------- loop
     def shape_offsets(self, toward_mm: np.ndarray | None = None) -> tuple[float, float]:
@@ -322,13 +384,38 @@ class FuzzyController:
 
     def step(self, state: FlcState, fb: Feedback, target: Target) -> tuple[FlcState, np.ndarray]:
         """One control period: new state and motor displacements ``(B, 12)`` mm."""
-        x = self.inputs(state, fb, target)
+        mstate, fb_f = self.filter_feedback(state.measure, fb)
+        x = self.inputs(state, fb_f, target)
+        hstate = state.hold
+        if self._gate is not None:
+            b = x.shape[0]
+            tgt = np.column_stack([
+                np.broadcast_to(np.asarray(target.position_mm, dtype=float), (b, 3)),
+                np.broadcast_to(np.asarray(target.pitch_deg, dtype=float), (b,)),
+                np.broadcast_to(np.asarray(target.yaw_deg, dtype=float), (b,))])
+            hstate, x[:, 0:5] = self._gate.update(hstate, tgt, x[:, 0:5])
         out = self.evaluate(x)
         eta = self.estimate_efficiency(state, fb)
         v = self.limit(state.ideal_mm + self.increments(out, np.hypot(x[:, 0], x[:, 1])), eta)
         if self.settings.keep_shape_offset:
             v = self.keep_shape(state.ideal_mm, v)
-        return FlcState(v, eta), self.motor(v)
+        return FlcState(v, eta, mstate, hstate), self.motor(v)
+
+    def filter_feedback(self, mstate: FilterState | None, fb: Feedback
+                        ) -> tuple[FilterState | None, Feedback]:
+        """The measured tip pose through :attr:`FlcSettings.tip_filter` (unchanged with
+        ``none``): the new filter state and the feedback the errors are formed from."""
+        if self._filter is None:
+            return mstate, fb
+        pos = np.asarray(fb.tip_position_mm, dtype=float).reshape(-1, 3)
+        b = pos.shape[0]
+        pitch = np.broadcast_to(np.asarray(fb.pitch_deg, dtype=float), (b,))
+        yaw = np.broadcast_to(np.asarray(fb.yaw_deg, dtype=float), (b,))
+        z = np.column_stack([pos, pitch, yaw]) if self.settings.filter_orientation else pos
+        mstate, f = self._filter.update(mstate, z)
+        if self.settings.filter_orientation:
+            return mstate, Feedback(f[:, :3], f[:, 3], f[:, 4], fb.markers_mm)
+        return mstate, Feedback(f, fb.pitch_deg, fb.yaw_deg, fb.markers_mm)
 
     def keep_shape(self, before: np.ndarray, after: np.ndarray) -> np.ndarray:
         """Keep the middle section's ``(Δl5, Δl6)`` at least ``(|δ5|, |δ6|)`` from zero (each
