@@ -158,6 +158,9 @@ sensor:
   position_noise_mm: 0.15
   # Not given. A marker cluster of ~25 mm baseline with 0.15 mm per marker: ~0.3 deg.
   orientation_noise_deg: 0.3
+  # The FLC does not feed this noise raw into its errors (issue 11, a deviation: the paper
+  # does): it averages the tip position exponentially and scales the errors down at a settled
+  # hold (FlcSettings tip_filter*, hold_*; fuzzydsl/control/README.md, "The measured pose").
 
 # Monte-Carlo robustness study (fuzzydsl experiment robustness): a family of cr3 robots
 # (manufacturing spread, wear, payloads). Robot i of a study draws one value per entry, in

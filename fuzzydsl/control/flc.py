@@ -4,7 +4,9 @@ Each control period (incremental loop, feedback = tip pose only):
 
 1. errors ``e = desired − measured`` of the tip position (mm) and orientation (deg), with the
    yaw error sign-reversed to the paper's convention (see :data:`YAW_SIGN` and the header of
-   ``rules/cr3/flc.fz``);
+   ``rules/cr3/flc.fz``); the measured position is filtered first and the errors are scaled
+   down at a settled hold (a deviation, issue 11: :meth:`FuzzyController.filter_feedback`,
+   :class:`~fuzzydsl.control.measure.HoldGate`, :class:`FlcSettings`);
 2. the Mamdani system maps ``(e_x, e_y, e_z, e_yaw, e_pitch, x_a, y_a, Δl1, Δl2, Δl5, Δl6)`` to
    ten normalised outputs, where ``Δl1 .. Δl6`` are the controller's own accumulated ideal
    cable displacements (their signs are the shape of Algorithm 1 / Table I);
@@ -114,8 +116,9 @@ class FlcSettings:
 
     The measurement side (issue 11; a deviation: the paper feeds the raw pose; figures in
     ``fuzzydsl/control/README.md``, "The measured pose"). Sensor-side only, no robot model:
-    ``tip_filter``: the measured tip position (and with ``filter_orientation`` pitch and yaw)
-    goes through ``alpha-beta`` (:class:`~fuzzydsl.control.measure.AlphaBetaFilter` with
+    ``tip_filter``: the measured tip position (with ``filter_orientation`` pitch and yaw too;
+    off: it cost the Cosserat helix 0.129 -> 0.132 mm over noise seeds 0-2) goes through
+    ``alpha-beta`` (:class:`~fuzzydsl.control.measure.AlphaBetaFilter` with
     ``tip_filter_alpha``/``tip_filter_beta``; beta = 0, the default, is the exponential
     average ``y += alpha (z - y)``: a time constant of one period at alpha = 0.5, white-noise
     variance x alpha / (2 - alpha) = 1/3), ``regression`` (the line through the last
