@@ -136,7 +136,8 @@ class FlcSettings:
     friction dead band, which on the Cosserat plant builds up and releases: the tip slipped
     past 0.3 mm seconds after settling. A gain of 0 (cables frozen) cost the next motion the
     whole dead band (a circle started from the hold: 0.41 mm RMS over its first second, 0.21
-    without the gate); 0.3 keeps a little dither and the start as without the gate.
+    without the gate; PCC plant, seed 0); 0.3 keeps a little dither and the start as
+    without the gate.
     """
 
     orientation_gain: float = 0.01
