@@ -121,7 +121,8 @@ class HoldGate:
     """Error dead band with hysteresis at a hold: once the target has not moved for
     ``after`` periods and the smoothed position error (an exponential average with weight
     ``smoothing`` per period) is within ``enter_mm`` (and the orientation error within
-    ``enter_deg``), the errors fed to the rules are zero (no cable moves); the gate opens
+    ``enter_deg``), the errors fed to the rules are scaled by ``gain`` (0: no cable moves;
+    the cr3 loop keeps 0.3, :class:`~fuzzydsl.control.flc.FlcSettings`); the gate opens
     again when the smoothed error leaves ``leave_mm`` / ``leave_deg`` or the target moves."""
 
     def __init__(self, enter_mm: float, leave_mm: float, enter_deg: float, leave_deg: float,
@@ -139,7 +140,7 @@ class HoldGate:
     def update(self, state: HoldState | None, target: np.ndarray, error: np.ndarray
                ) -> tuple[HoldState, np.ndarray]:
         """``target (B, 5)`` and the raw ``error (B, 5)`` of this period; return the new state
-        and the errors to feed ``(B, 5)`` (zero where the gate is closed)."""
+        and the errors to feed ``(B, 5)`` (scaled by ``gain`` where the gate is closed)."""
         if state is None:
             b = error.shape[0]
             # no target before the first period: it counts as a move
