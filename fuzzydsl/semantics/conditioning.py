@@ -42,6 +42,19 @@ STRADDLING_DEFUZZIFIERS = frozenset({"bisector"})
 #: Tsukamoto inverses with an unbounded derivative as the degree reaches the height
 #: (log(h/w - 1), sqrt(h - w), sqrt(1 - w^2))
 SINGULAR_INVERSES = frozenset({"sigmoid", "s_shape", "z_shape", "arc"})
+#: a "not" cancels: binary32 holds a degree within 2^-25 of 1 as 1 (and rounds 1 - d to a
+#: multiple of 2^-24 below 1), so "not" of it is 0 or off by up to 6e-8 absolute, any
+#: relative error of a small degree ("not not" of 4e-11 is 0 in binary32); a weighted
+#: output whose weights are all such degrees, or a centroid of such a set, jumps to NaN
+CANCELLING_NOT = ("not of a degree near 1 (binary32 holds a degree within 2^-25 of 1 as 1: "
+                  "1 - d is 0 or off by 6e-8, all of a small degree)")
+
+
+def _has_not(a: ir.Antecedent) -> bool:
+    if isinstance(a, ir.Proposition):
+        # "not any" is a constant 0: nothing to cancel
+        return "not" in a.hedges and a.hedges[-1:] != ("any",)
+    return _has_not(a.left) or _has_not(a.right)
 
 
 def _antecedent_ops(a: ir.Antecedent, out: set[str]) -> None:
@@ -82,6 +95,9 @@ def float_ill_conditioned(system: ir.System) -> dict[str, str]:
                     continue
                 for j in jumps:
                     note(o.name, j)
+                if _has_not(r.antecedent) or any("not" in k.hedges for k in r.consequents):
+                    # consequents carry the hedged degree on: every output of the rule
+                    note(o.name, CANCELLING_NOT)
                 if is_integral(o) and b.implication in DISCONTINUOUS_NORMS:
                     note(o.name, f"implication {b.implication}")
     for o in system.outputs:
@@ -111,8 +127,8 @@ FLOAT_NORMAL = float(np.finfo(np.float32).tiny)
 
 
 class _Nudged(ReferenceEvaluator):
-    """The reference evaluator with every antecedent degree (memberships before and after
-    their hedges, normed), every activation degree and every output membership on the
+    """The reference evaluator with every antecedent degree (memberships before, between and
+    after their hedges, normed), every activation degree and every output membership on the
     integration grid multiplied by ``1 + rel * sign``, signs per ``mode``: all up, all down,
     or drawn per degree; degrees in [0, 1] stay there (a jump at 1 is reached). Mode
     ``flush``: degrees and values of the aggregated set on the grid below ``tiny``
@@ -144,6 +160,13 @@ class _Nudged(ReferenceEvaluator):
 
     def _degree(self, node: ir.Antecedent, block: ir.RuleBlock, r: Any) -> float:
         return self._nudge(super()._degree(node, block, r))
+
+    def _hedged(self, hedges: tuple[str, ...], y: float) -> float:
+        # between two hedges too: binary32 rounds "not not m" of m = 4e-11 to 0 (1 - m is 1),
+        # a degree moved up to 1 before the outer "not" is that rounding
+        for k, name in enumerate(reversed(hedges)):
+            y = super()._hedged((name,), y if k == 0 else self._nudge(y))
+        return y
 
     def _membership(self, term: ir.Term, var: ir.InputVariable, r: Any) -> float:
         # before the hedges too: "not" of a membership 6e-8 below 1 is all rounding (binary32

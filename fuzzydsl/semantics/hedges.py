@@ -89,6 +89,22 @@ HEDGES: Mapping[str, Callable[[Any], Array]] = _Hedges({
 })
 
 
+def without_double_negations(hedges: Sequence[str]) -> tuple[str, ...]:
+    """``hedges`` (outermost first) without adjacent pairs of ``not``: ``not(not(y))`` is ``y``
+    in the reals (and for NaN and +-inf), but ``1 - (1 - y)`` keeps nothing of a small ``y``
+    in the precision of ``1`` (0 in binary32 for y below 3e-8). The float C header evaluates
+    this chain; the reference, NumPy and double C compute the hedges as written, whose
+    rounding they share with fuzzylite (they differ from it below 1.1e-16, where double's
+    ``1 - (1 - y)`` is 0: conditioning names such outputs)."""
+    out: list[str] = []
+    for name in reversed(hedges):  # innermost first
+        if name == "not" and out[-1:] == ["not"]:
+            out.pop()
+        else:
+            out.append(name)
+    return tuple(reversed(out))
+
+
 def apply_hedges(hedges: Sequence[str], y: Any) -> Array:
     """Apply ``hedges`` (listed outermost first) to ``y``: ``h1(h2(...hn(y)))``."""
     out = np.asarray(y, dtype=float)

@@ -167,7 +167,7 @@ class ReferenceEvaluator:
             if not out.enabled:
                 continue
             # fuzzylite carries the hedged degree on to the next consequent of the same rule
-            degree = _num(apply_hedges(c.hedges, degree))
+            degree = self._hedged(c.hedges, degree)
             term = _term(out, c.term, c)
             d = float(np.nan_to_num(degree, nan=0.0, neginf=0.0, posinf=1.0))
             r.fuzzy[out.name].append(_Activated(term, d, block.implication))
@@ -184,7 +184,7 @@ class ReferenceEvaluator:
                 y = self._membership(term, var, r)
             else:
                 y = self._grouped(var, r).get(term.name, 0.0)
-            return _num(apply_hedges(node.hedges, y))
+            return self._hedged(node.hedges, y)
         if isinstance(node, ir.And):
             if block.conjunction is None:
                 raise FzError("rule uses 'and' but the block has no conjunction", node.span)
@@ -196,6 +196,11 @@ class ReferenceEvaluator:
         left = self._degree(node.left, block, r)
         right = self._degree(node.right, block, r)
         return _num(f(left, right))
+
+    def _hedged(self, hedges: tuple[str, ...], y: float) -> float:
+        """``hedges`` (outermost first) applied to degree ``y`` (a seam for
+        :mod:`.conditioning`'s probe: binary32 rounds the degree between two hedges too)."""
+        return _num(apply_hedges(hedges, y))
 
     def _membership(self, term: ir.Term, var: ir.InputVariable, r: _Row) -> float:
         """An input term's membership at the row's value, before hedges (a seam for

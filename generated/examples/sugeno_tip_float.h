@@ -19,6 +19,17 @@
  * while double still has a number, decided by degrees binary32 cannot hold. Outputs far beyond
  * their range (Takagi-Sugeno terms at huge inputs) carry binary32's relative error of the
  * value, not of the range. Use the double header, lock_range on the inputs, or a default.
+ *
+ * float exception, by construction of this system: these outputs are discontinuous in the
+ * membership degrees (a norm, selection or maximum that jumps when a degree crosses an edge
+ * or ties another) or ill-conditioned in them (a Tsukamoto inverse whose slope is unbounded
+ * at the height, a "not" whose 1 - d cancels all of a small result). binary32 rounds each
+ * degree by up to 6e-8 relative (and loses those below 1.2e-38), which near those points
+ * picks another branch or grows to ~2.4e-4 of a term's span (to 6e-8 absolute after a
+ * "not": a weighted output whose weights are all that small may become NaN); away from them
+ * these outputs hold 1e-5 of the range. Only double avoids it:
+ *  tip: not of a degree near 1 (binary32 holds a degree within 2^-25 of 1 as 1: 1 - d is 0 or
+ *    off by 6e-8, all of a small degree).
  */
 #ifndef FUZZYDSL_SUGENO_TIP_H
 #define FUZZYDSL_SUGENO_TIP_H

@@ -97,3 +97,32 @@ def test_double_probe_finds_the_same_jump() -> None:
     got = degree_sensitivity(s, np.array([[1.0, 0.0], [1.0, 3.0]]), rel=2.0 ** -44,
                              tiny=float(np.finfo(np.float64).tiny))
     assert got[0, 0] > 1e-2 and got[1, 0] < 1e-12
+
+
+def test_cancelling_not_is_named_for_the_rules_outputs() -> None:
+    # "not" of a degree within 2^-25 of 1 is 0 in binary32; "not any" is the constant 0
+    got = ill(join="or b is not lo or")
+    assert list(got) == ["y"] and "not of a degree near 1" in got["y"]
+    assert ill(join="or b is not any or") == {}
+
+
+def test_sensitivity_sees_not_not_of_a_small_degree() -> None:
+    # "not not" of 4e-11: 1 - m moved up by a few binary32 units is 1, the degree 0 and the
+    # only weight's average NaN (binary32's rounding); a degree of 0.37 stays put
+    s = fuzzydsl.parse("""
+system s {
+  kind takagi_sugeno
+  input x [0, 10] {
+    term p = spike(0, 1)
+  }
+  output y [-100, 0] {
+    defuzzify weighted_average
+    term c = constant(-76.38)
+  }
+  rules {
+    if x is not not p then y is c
+  }
+}
+""")
+    got = degree_sensitivity(s, np.array([[2.394], [0.1]]))
+    assert got[0, 0] > 1e-2 and got[1, 0] < 1e-5

@@ -65,3 +65,17 @@ def test_apply_hedges_innermost_first() -> None:
     assert H.apply_hedges(("not", "very"), 0.5) == pytest.approx(0.75)
     assert H.apply_hedges(("very", "not"), 0.5) == pytest.approx(0.25)
     assert H.apply_hedges(("not", "any"), np.nan) == 0.0
+
+
+@pytest.mark.parametrize(("hedges", "folded"), [
+    (("not", "not"), ()),
+    (("not", "not", "not"), ("not",)),
+    (("very", "not", "not", "somewhat"), ("very", "somewhat")),
+    (("not", "very", "not"), ("not", "very", "not")),
+    (("not", "very", "very", "not"), ("not", "very", "very", "not")),
+    (("not", "not", "not", "not", "any"), ("any",)),
+])
+def test_without_double_negations_is_the_same_function(hedges, folded) -> None:
+    assert H.without_double_negations(hedges) == folded
+    y = np.array([0.0, 0.3, 1.0, 1.7, -0.2, np.nan, np.inf, -np.inf])
+    assert_same(H.apply_hedges(folded, y), H.apply_hedges(hedges, y), atol=1e-15)

@@ -30,7 +30,7 @@ from fuzzydsl.ir import nodes as ir
 from fuzzydsl.passes.tables import block_rules
 from fuzzydsl.semantics import activation as act
 from fuzzydsl.semantics.exact import GL2, MAX_TOL
-from fuzzydsl.semantics.hedges import apply_hedges
+from fuzzydsl.semantics.hedges import apply_hedges, without_double_negations
 from fuzzydsl.semantics.kinds import is_integral
 
 FORMAT_VERSION = 1
@@ -113,6 +113,12 @@ class _Emitter:
         self.emit(f"const {self.R} {v} = {expr};")
         return v
 
+    def hedge_chain(self, hedges: tuple[str, ...]) -> tuple[str, ...]:
+        """The hedges this header computes: float drops "not not" (the identity), whose
+        1 - (1 - y) is 0 in binary32 for y below 3e-8 (a weighted average of NaN where NumPy
+        has a number); double keeps the reference's rounding."""
+        return without_double_negations(hedges) if self.real.is_float else hedges
+
     def input_local(self, i: int) -> str:
         self.used_inputs.add(i)
         return f"x{i}"
@@ -191,7 +197,7 @@ class _Emitter:
                     y = g.value
                 else:
                     y = self.const("t", f"({g.flag} ? {g.value} : {self.L(0.0)})")
-            for hedge in reversed(node.hedges):
+            for hedge in reversed(self.hedge_chain(node.hedges)):
                 y = self.const("t", self.x.hedge(hedge, y))
             return y
         if isinstance(node, ir.And):
@@ -265,7 +271,7 @@ class _Emitter:
             o = self.outs[c.variable]
             if not o.var.enabled:
                 continue
-            for hedge in reversed(c.hedges):
+            for hedge in reversed(self.hedge_chain(c.hedges)):
                 running = self.const("c", self.x.hedge(hedge, running))
             # one helper call per activation, not the comparisons inline (flash)
             deg = self.const("e", f"{self.x.h('fire')}({running})")

@@ -108,7 +108,7 @@ def _leaf(em: _Emitter, variable: str, term: str, hedges: tuple[str, ...]) -> st
     i = em.s.inputs.index(var)
     t = var.terms[rule_index.term_index(var, term)]
     y = em.input_membership(i, t)
-    for h in reversed(hedges):
+    for h in reversed(em.hedge_chain(hedges)):
         y = em.const("t", em.x.hedge(h, y))
     return y
 

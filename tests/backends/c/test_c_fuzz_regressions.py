@@ -538,3 +538,61 @@ def test_fuzzer_hamacher_sum_case_in_float() -> None:
     width = s.outputs[0].maximum - s.outputs[0].minimum
     assert not near_jump(ref, X).any() and not float_exempt(s, X).any()
     assert np.all(np.abs(got - want) <= 1e-5 * width), (got, want)
+
+
+#: "not not" of a spike 2.4 widths out (m = 4e-11): 1 - m is 1 in binary32, so the degree
+#: 1 - (1 - m) was 0 and the weighted average of its only weight NaN in float C, where NumPy
+#: gives -76.38 (the fuzzer's case, issue 15). Float C drops "not not" (the identity); double
+#: C computes it as the reference does, whose 1 - (1 - m) is 0 below 1.1e-16 (x = 5: NaN)
+NOT_NOT_SPIKE = """
+system s {
+  kind takagi_sugeno
+  input x [0, 10] {
+    term p = spike(0, 1)
+  }
+  output y [-100, 0] {
+    defuzzify %s
+    term c = constant(-76.38)
+  }
+  rules {
+    if x is %s p then y is c
+  }
+}
+"""
+#: memberships 4e-11, 2e-9, 9e-14, 3e-7, 1.9e-22 (double cancels it), 0.37
+NOT_NOT_ROWS = [[2.394], [2.0], [3.0], [1.5], [5.0], [0.1]]
+
+
+@pytest.mark.parametrize("dfz", ["weighted_average", "weighted_sum"])
+def test_not_not_of_a_small_degree_in_float(dfz: str, tmp_path) -> None:
+    s = fuzzydsl.parse(NOT_NOT_SPIKE % (dfz, "not not"))
+    X = np.array(NOT_NOT_ROWS).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)[:, 0]
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)[:, 0]
+    assert np.isnan(want[4]) and np.isfinite(want[[0, 1, 2, 3, 5]]).all(), want
+    keep = [0, 1, 2, 3, 5]
+    assert np.all(np.abs(got[keep] - want[keep]) <= 1e-5 * 100), (got, want)
+    # where double's own 1 - (1 - m) is 0, float's exact m differs: named, and the probe
+    # finds the row (moving 1 - m by a few binary32 units changes the outcome)
+    assert near_jump(ref, X)[4, 0]
+    _assert_builds_strict_and_matches(s, X, tmp_path)
+
+
+def test_cancelling_not_float_cannot_hold_is_named_and_found() -> None:
+    # "not very not m" = 2m - m^2: (1 - m)^2 is 1 in binary32, the degree 0 and the only
+    # weight's average NaN; nothing exact removes it. The header names the output and the
+    # probe finds the rows; at m = 0.37 (x = 0.1) the output is held to float's tolerance
+    from fuzzydsl.semantics.conditioning import float_ill_conditioned
+
+    s = fuzzydsl.parse(NOT_NOT_SPIKE % ("weighted_average", "not very not"))
+    assert "not of a degree near 1" in float_ill_conditioned(s)["y"]
+    X = np.array(NOT_NOT_ROWS).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)[:, 0]
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)[:, 0]
+    off = ~((np.abs(got - want) <= 1e-5 * 100) | (np.isnan(got) & np.isnan(want)))
+    jump = near_jump(ref, X)[:, 0]
+    assert off[[0, 1, 2]].all(), (got, want)
+    assert np.all(jump[off]), (got, want, jump)
+    assert not off[5] and not jump[5], (got, want, jump)
