@@ -103,11 +103,13 @@ def emit_exact(em: _Emitter, o: _Out, v: str) -> None:
         n_cut += sum(2 * nb[a] * nb[b] for a in range(na) for b in range(a + 1, na))
     # the table holds piece edges only: a gap left by dropped pieces becomes one zero piece
     pieces = _with_gaps(pieces)
-    shape = ([len(pieces), na, 0 if agg == "maximum" else 1, len(o.slots)]
+    # the scratch's length too: the helper zeroes all of it (see exact_join)
+    shape = ([len(pieces), na, 0 if agg == "maximum" else 1, len(o.slots), na + n_cut]
              + [_IMP_CODE[i] for i in aimps] + slot_act)
     if max(shape) > 0x7FFF:
-        raise FzError(f"output '{var.name}': {len(pieces)} pieces and {len(o.slots)} rule "
-                      "slots are more than the C backend's exact tables hold (32767)",
+        raise FzError(f"output '{var.name}': {len(pieces)} pieces, {len(o.slots)} rule "
+                      f"slots and {na + n_cut} scratch values (its activations and their "
+                      "cut points) are more than the C backend's exact tables hold (32767)",
                       dfz.span or var.span, hint="use a resolution for this output")
     shape_t = _int_table(em, shape)
     tab = [L(pc.lo) for pc in pieces] + [L(pieces[-1].hi)]

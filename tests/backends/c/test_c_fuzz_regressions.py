@@ -596,3 +596,18 @@ def test_cancelling_not_float_cannot_hold_is_named_and_found() -> None:
     assert off[[0, 1, 2]].all(), (got, want)
     assert np.all(jump[off]), (got, want, jump)
     assert not off[5] and not jump[5], (got, want, jump)
+
+
+def test_fuzzer_exact_cut_points_build_with_warnings_as_errors() -> None:
+    # one activation, two cut points: gcc -O2 inlines the exact helpers into the evaluation
+    # and cannot follow the count of cut points written into the scratch (the fuzzer's
+    # case: -Werror=maybe-uninitialized); the helper now zeroes all of the scratch
+    s = fuzzydsl.parse((Path(__file__).parent / "data" / "exact_cut_scratch.fz").read_text())
+    X = np.array([[-88.0, -99.9], [-85.0, -100.0], [-89.9, -99.6], [np.nan, 1e30]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    for real in ("double", "float"):
+        flags = (*DEFAULT_FLAGS, *STRICT[1:-1]) + (("-Wdouble-promotion",) if real == "float"
+                                                   else ())
+        got = compile_many([s], real=real, flags=flags)[0].evaluate(X)
+        tol = 1e-9 if real == "double" else 1e-5
+        assert np.allclose(got, want, rtol=0, atol=tol * 0.5, equal_nan=True), (real, got, want)
