@@ -127,14 +127,16 @@ class Exprs:
             return f"(({a} + {b}) / ({one} + {a} * {b}))"
         if kind == "hamacher_sum":
             if self.real.is_float:
-                # the same function as 1 - (1-a)(1-b) / ((1-a) + a(1-b)): the quotient
-                # divides two differences that cancel as ab nears 1, which binary32 rounds
-                # by ~1e-7 each (a = 1, b = 0.9998: 1 + 2.7e-4 where the value is 1); no
-                # difference cancels here for degrees in [0, 1]. Double keeps the reference's
-                # (fuzzylite's) quotient, operation for operation
+                # the same function as (a(1-b) + b(1-a)) / ((1-a) + a(1-b)): the reference's
+                # a + b - 2ab and 1 - ab cancel as ab nears 1, which binary32 rounds by ~1e-7
+                # each (a = 1, b = 0.9998: 1 + 2.7e-4 where the value is 1), and the
+                # complement 1 - (1-a)(1-b)/(...) cancels as the value nears 0 (a = 0,
+                # b = 2.6e-12: 0, and "last" picked another rule); sums of non-negative
+                # products for degrees in [0, 1] cancel nowhere. Double keeps the
+                # reference's (fuzzylite's) quotient, operation for operation
                 na, nb = f"({one} - {a})", f"({one} - {b})"
                 den = f"({na} + {a} * {nb})"
-                return f"({den} != {zero} ? {one} - ({na} * {nb}) / {den} : {one})"
+                return f"({den} != {zero} ? ({a} * {nb} + {b} * {na}) / {den} : {one})"
             return (f"(({a} * {b}) != {one} ? (({a} + {b}) - {two} * ({a} * {b})) "
                     f"/ ({one} - {a} * {b}) : {one})")
         if kind == "nilpotent_maximum":

@@ -611,3 +611,53 @@ def test_fuzzer_exact_cut_points_build_with_warnings_as_errors() -> None:
         got = compile_many([s], real=real, flags=flags)[0].evaluate(X)
         tol = 1e-9 if real == "double" else 1e-5
         assert np.allclose(got, want, rtol=0, atol=tol * 0.5, equal_nan=True), (real, got, want)
+
+
+#: a hamacher_sum of 0 and a sigmoid's tail of 2.6e-12 is 2.6e-12; the complement form
+#: 1 - (1-a)(1-b)/((1-a) + a(1-b)) that float C took against the cancellation near 1 is 0
+#: there, and a weighted average whose only weight it is NaN (the fuzzer's case, run 2:
+#: 'last(3)' triggered another rule instead, a bisector 0.028 of the range off)
+HAMACHER_SUM_NEAR_ZERO = """
+system s {
+  kind takagi_sugeno
+  input x [50, 115] {
+    term far = sigmoid(131.46875, 0.6168009205983891)
+    term off = rectangle(102, 128)
+  }
+  output y [0, 10] {
+    defuzzify weighted_average
+    term c = constant(7)
+  }
+  rules {
+    or hamacher_sum
+    if x is off or x is far then y is c
+  }
+}
+"""
+
+
+def test_hamacher_sum_near_zero_in_float() -> None:
+    s = fuzzydsl.parse(HAMACHER_SUM_NEAR_ZERO)
+    # sigmoid 2.6e-12, 1e-20, 1e-7, 0.5 (x = 131.47 is outside the range: no lock)
+    X = np.array([[88.2273], [56.8], [105.3], [131.46875]]).astype(np.float32).astype(float)
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    assert np.all(np.abs(want - 7.0) <= 1e-9), want
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.all(np.abs(got - want) <= 1e-5 * 10), (got, want)
+
+
+#: the fuzzer's system (issue 15, slow run 2 of session i15g) on the row where C float was off
+FUZZ_RUN2_ROW = [1e8, 88.22732543945312]
+
+
+def test_fuzzer_hamacher_sum_near_zero_case_in_float() -> None:
+    s = fuzzydsl.parse(
+        (Path(__file__).parent / "data" / "hamacher_sum_small_run2.fz").read_text())
+    X = np.array([FUZZ_RUN2_ROW]).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    width = s.outputs[0].maximum - s.outputs[0].minimum
+    # no tie the probe could see: the rule the reference triggers has a degree of 2.6e-12
+    assert not near_jump(ref, X).any() and not float_exempt(s, X).any()
+    assert np.all(np.abs(got - want) <= 1e-5 * width), (got, want)
