@@ -538,3 +538,126 @@ def test_fuzzer_hamacher_sum_case_in_float() -> None:
     width = s.outputs[0].maximum - s.outputs[0].minimum
     assert not near_jump(ref, X).any() and not float_exempt(s, X).any()
     assert np.all(np.abs(got - want) <= 1e-5 * width), (got, want)
+
+
+#: "not not" of a spike 2.4 widths out (m = 4e-11): 1 - m is 1 in binary32, so the degree
+#: 1 - (1 - m) was 0 and the weighted average of its only weight NaN in float C, where NumPy
+#: gives -76.38 (the fuzzer's case, issue 15). Float C drops "not not" (the identity); double
+#: C computes it as the reference does, whose 1 - (1 - m) is 0 below 1.1e-16 (x = 5: NaN)
+NOT_NOT_SPIKE = """
+system s {
+  kind takagi_sugeno
+  input x [0, 10] {
+    term p = spike(0, 1)
+  }
+  output y [-100, 0] {
+    defuzzify %s
+    term c = constant(-76.38)
+  }
+  rules {
+    if x is %s p then y is c
+  }
+}
+"""
+#: memberships 4e-11, 2e-9, 9e-14, 3e-7, 1.9e-22 (double cancels it), 0.37
+NOT_NOT_ROWS = [[2.394], [2.0], [3.0], [1.5], [5.0], [0.1]]
+
+
+@pytest.mark.parametrize("dfz", ["weighted_average", "weighted_sum"])
+def test_not_not_of_a_small_degree_in_float(dfz: str, tmp_path) -> None:
+    s = fuzzydsl.parse(NOT_NOT_SPIKE % (dfz, "not not"))
+    X = np.array(NOT_NOT_ROWS).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)[:, 0]
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)[:, 0]
+    assert np.isnan(want[4]) and np.isfinite(want[[0, 1, 2, 3, 5]]).all(), want
+    keep = [0, 1, 2, 3, 5]
+    assert np.all(np.abs(got[keep] - want[keep]) <= 1e-5 * 100), (got, want)
+    # where double's own 1 - (1 - m) is 0, float's exact m differs: named, and the probe
+    # finds the row (moving 1 - m by a few binary32 units changes the outcome)
+    assert near_jump(ref, X)[4, 0]
+    _assert_builds_strict_and_matches(s, X, tmp_path)
+
+
+def test_cancelling_not_float_cannot_hold_is_named_and_found() -> None:
+    # "not very not m" = 2m - m^2: (1 - m)^2 is 1 in binary32, the degree 0 and the only
+    # weight's average NaN; nothing exact removes it. The header names the output and the
+    # probe finds the rows; at m = 0.37 (x = 0.1) the output is held to float's tolerance
+    from fuzzydsl.semantics.conditioning import float_ill_conditioned
+
+    s = fuzzydsl.parse(NOT_NOT_SPIKE % ("weighted_average", "not very not"))
+    assert "not of a degree near 1" in float_ill_conditioned(s)["y"]
+    X = np.array(NOT_NOT_ROWS).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)[:, 0]
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)[:, 0]
+    off = ~((np.abs(got - want) <= 1e-5 * 100) | (np.isnan(got) & np.isnan(want)))
+    jump = near_jump(ref, X)[:, 0]
+    assert off[[0, 1, 2]].all(), (got, want)
+    assert np.all(jump[off]), (got, want, jump)
+    assert not off[5] and not jump[5], (got, want, jump)
+
+
+def test_fuzzer_exact_cut_points_build_with_warnings_as_errors() -> None:
+    # one activation, two cut points: gcc -O2 inlines the exact helpers into the evaluation
+    # and cannot follow the count of cut points written into the scratch (the fuzzer's
+    # case: -Werror=maybe-uninitialized); the helper now zeroes all of the scratch
+    s = fuzzydsl.parse((Path(__file__).parent / "data" / "exact_cut_scratch.fz").read_text())
+    X = np.array([[-88.0, -99.9], [-85.0, -100.0], [-89.9, -99.6], [np.nan, 1e30]])
+    want = np.asarray(fuzzydsl.compile(s, target="numpy").evaluate(X), dtype=float)
+    for real in ("double", "float"):
+        flags = (*DEFAULT_FLAGS, *STRICT[1:-1]) + (("-Wdouble-promotion",) if real == "float"
+                                                   else ())
+        got = compile_many([s], real=real, flags=flags)[0].evaluate(X)
+        tol = 1e-9 if real == "double" else 1e-5
+        assert np.allclose(got, want, rtol=0, atol=tol * 0.5, equal_nan=True), (real, got, want)
+
+
+#: a hamacher_sum of 0 and a sigmoid's tail of 2.6e-12 is 2.6e-12; the complement form
+#: 1 - (1-a)(1-b)/((1-a) + a(1-b)) that float C took against the cancellation near 1 is 0
+#: there, and a weighted average whose only weight it is NaN (the fuzzer's case, run 2:
+#: 'last(3)' triggered another rule instead, a bisector 0.028 of the range off)
+HAMACHER_SUM_NEAR_ZERO = """
+system s {
+  kind takagi_sugeno
+  input x [50, 115] {
+    term far = sigmoid(131.46875, 0.6168009205983891)
+    term off = rectangle(102, 128)
+  }
+  output y [0, 10] {
+    defuzzify weighted_average
+    term c = constant(7)
+  }
+  rules {
+    or hamacher_sum
+    if x is off or x is far then y is c
+  }
+}
+"""
+
+
+def test_hamacher_sum_near_zero_in_float() -> None:
+    s = fuzzydsl.parse(HAMACHER_SUM_NEAR_ZERO)
+    # sigmoid 2.6e-12, 1e-20, 1e-7, 0.5 (x = 131.47 is outside the range: no lock)
+    X = np.array([[88.2273], [56.8], [105.3], [131.46875]]).astype(np.float32).astype(float)
+    want = np.asarray(fuzzydsl.compile(binary32(s), target="numpy").evaluate(X), dtype=float)
+    assert np.all(np.abs(want - 7.0) <= 1e-9), want
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    assert np.all(np.abs(got - want) <= 1e-5 * 10), (got, want)
+
+
+#: the fuzzer's system (issue 15, slow run 2 of session i15g) on the row where C float was off
+FUZZ_RUN2_ROW = [1e8, 88.22732543945312]
+
+
+def test_fuzzer_hamacher_sum_near_zero_case_in_float() -> None:
+    s = fuzzydsl.parse(
+        (Path(__file__).parent / "data" / "hamacher_sum_small_run2.fz").read_text())
+    X = np.array([FUZZ_RUN2_ROW]).astype(np.float32).astype(float)
+    ref = binary32(s)
+    want = np.asarray(fuzzydsl.compile(ref, target="numpy").evaluate(X), dtype=float)
+    got = compile_many([s], real="float", flags=DEFAULT_FLAGS)[0].evaluate(X)
+    width = s.outputs[0].maximum - s.outputs[0].minimum
+    # no tie the probe could see: the rule the reference triggers has a degree of 2.6e-12
+    assert not near_jump(ref, X).any() and not float_exempt(s, X).any()
+    assert np.all(np.abs(got - want) <= 1e-5 * width), (got, want)
