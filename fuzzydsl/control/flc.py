@@ -151,8 +151,9 @@ class FlcSettings:
     friction dead band, which on the Cosserat plant builds up and releases: the tip slipped
     past 0.3 mm seconds after settling. A gain of 0 (cables frozen) cost the next motion the
     whole dead band (a circle started from the hold: 0.41 mm RMS over its first second, 0.21
-    without the gate; PCC plant, seed 0); 0.3 keeps a little dither and the start as
-    without the gate.
+    without the gate; PCC plant, seed 0); 0.5 keeps some dither for the start: the PCC-plant
+    circle from its 5 s hold, seed 0, was 0.131 mm with 0.3 and is 0.123 with 0.5 (Cosserat
+    steps still settle within 1.26 s over noise seeds 0-2).
     """
 
     orientation_gain: float = 0.01
@@ -184,7 +185,7 @@ class FlcSettings:
     hold_leave_deg: float = 0.6
     hold_after_s: float = 0.5
     hold_smoothing: float = 0.05
-    hold_gain: float = 0.3
+    hold_gain: float = 0.5
 
 
 @dataclass(frozen=True)

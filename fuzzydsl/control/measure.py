@@ -122,7 +122,7 @@ class HoldGate:
     ``after`` periods and the smoothed position error (an exponential average with weight
     ``smoothing`` per period) is within ``enter_mm`` (and the orientation error within
     ``enter_deg``), the errors fed to the rules are scaled by ``gain`` (0: no cable moves;
-    the cr3 loop keeps 0.3, :class:`~fuzzydsl.control.flc.FlcSettings`); the gate opens
+    the cr3 loop keeps 0.5, :class:`~fuzzydsl.control.flc.FlcSettings`); the gate opens
     again when the smoothed error leaves ``leave_mm`` / ``leave_deg`` or the target moves."""
 
     def __init__(self, enter_mm: float, leave_mm: float, enter_deg: float, leave_deg: float,
