@@ -348,6 +348,7 @@ def test_a_chunk_keeps_nothing_per_step() -> None:
     """The memory a chunk leaves behind, its result included, is the same for a path five
     times as long: nothing is kept per robot per period (a time series of the 16 robots
     would add 16 x 24 B a period, 31 kB here)."""
+    import gc
     import tracemalloc
 
     robot = load_robot(CR3, FAST)
@@ -359,6 +360,10 @@ def test_a_chunk_keeps_nothing_per_step() -> None:
         tracemalloc.start()
         try:
             res = run_chunk(st, 0, 16)
+            # garbage awaiting the cycle collector is not kept memory: it made the two
+            # readings differ by up to 8 kB either way from run to run (the shorter path
+            # holding more), against the 31 kB a per-period series would add
+            gc.collect()
             held.append(tracemalloc.get_traced_memory()[0])  # with the result alive
         finally:
             tracemalloc.stop()
